@@ -134,22 +134,63 @@ if numba is not None:
     _install_cache_locators()
 
 
+def _slp_compiled(dispatcher):
+    """Make ``dispatcher`` compile (or load from the cache) with LLVM's SLP vectoriser on.
+
+    numba compiles with the SLP vectoriser off since numba PR 8705 (a miscompilation it
+    hit). wheelvib's step (:mod:`wheelvib.analysis.step`) keeps its accumulators in
+    registers, as tuples of four lanes, which only the SLP vectoriser packs into AVX2
+    registers; without it the solve is scalar. The switch is numba's own
+    ``config.SLP_VECTORIZE``, set while this dispatcher compiles and restored at once (the
+    setting is read when the compiler's pass pipeline is built); numba calls
+    ``dispatcher.compile`` for every new signature, also when another compiled function
+    calls this one. The kernels are tested against the textbook loop (1e-10) and their
+    lane layouts against each other bit for bit, which is what guards against a
+    miscompilation.
+    """
+    if numba is None or not hasattr(dispatcher, "compile"):
+        return dispatcher
+    try:
+        from numba.core import config
+    except Exception:  # noqa: BLE001 - numba internals moved: compile as numba does
+        return dispatcher
+    compile_ = dispatcher.compile
+
+    def compile(sig):
+        old = config.SLP_VECTORIZE
+        config.SLP_VECTORIZE = 1
+        try:
+            return compile_(sig)
+        finally:
+            config.SLP_VECTORIZE = old
+
+    dispatcher.compile = compile
+    return dispatcher
+
+
 def njit_contract(func):
     """Compile with the "contract" flag only: multiply-add pairs may be fused (one rounding
     instead of two, i.e. at least as accurate); no reassociation, no finite-math or
-    reciprocal shortcuts. Without numba, ``func`` itself is returned."""
+    reciprocal shortcuts; LLVM's SLP vectoriser on (:func:`_slp_compiled`); numpy's error
+    model (a float division by zero gives inf or nan, as in numpy, instead of raising
+    ZeroDivisionError: no exception branch, and no reference counts kept across it, in
+    the step loops). Without numba,
+    ``func`` itself is returned."""
     if numba is None:
         return func
-    return numba.njit(cache=True, fastmath={"contract"}, nogil=True)(func)
+    return _slp_compiled(
+        numba.njit(cache=True, fastmath={"contract"}, nogil=True, error_model="numpy")(func)
+    )
 
 
 def njit_exact(func):
     """Compile with IEEE semantics (no fast-math flag at all): the compiled code rounds
     every operation exactly as numpy and Python floats do, so it can reproduce numpy
-    results bit for bit. Without numba, ``func`` itself is returned."""
+    results bit for bit (the SLP vectoriser, on, does not reorder arithmetic). Without
+    numba, ``func`` itself is returned."""
     if numba is None:
         return func
-    return numba.njit(cache=True, nogil=True)(func)
+    return _slp_compiled(numba.njit(cache=True, nogil=True)(func))
 
 
 def njit_inline(func):
@@ -159,7 +200,9 @@ def njit_inline(func):
     itself is returned."""
     if numba is None:
         return func
-    return numba.njit(cache=True, fastmath={"contract"}, nogil=True, inline="always")(func)
+    return numba.njit(
+        cache=True, fastmath={"contract"}, nogil=True, error_model="numpy", inline="always"
+    )(func)
 
 
 def njit_parallel(func):
@@ -167,31 +210,18 @@ def njit_parallel(func):
     configurations). Without numba, ``func`` itself is returned."""
     if numba is None:
         return func
-    return numba.njit(cache=True, fastmath={"contract"}, nogil=True, parallel=True)(func)
+    return _slp_compiled(
+        numba.njit(
+            cache=True, fastmath={"contract"}, nogil=True, error_model="numpy", parallel=True
+        )(func)
+    )
 
 
 def call_slp_vectorized(dispatcher, *args):
-    """Call a compiled kernel, compiling it (on its first call in a process) with LLVM's
-    SLP vectoriser on.
-
-    numba compiles with the SLP vectoriser off since numba PR 8705 (a miscompilation it
-    hit); the batch's configuration-lane kernel (:mod:`wheelvib.analysis.batch_time`) needs
-    it to pack its four lanes into one AVX2 register. The switch is numba's own
-    ``config.SLP_VECTORIZE``, set only while this dispatcher compiles (or loads from the
-    cache) and restored at once; the kernel's results are tested bit for bit against the
-    unvectorised single-configuration kernel, which is what guards against a
-    miscompilation. Without numba the function is simply called.
-    """
-    if numba is None or getattr(dispatcher, "signatures", True):
-        return dispatcher(*args)  # no numba dispatcher (NUMBA_DISABLE_JIT) or compiled
-    from numba.core import config
-
-    old = config.SLP_VECTORIZE
-    config.SLP_VECTORIZE = 1
-    try:
-        return dispatcher(*args)
-    finally:
-        config.SLP_VECTORIZE = old
+    """Call a compiled kernel (kept for callers of the first lane layout: every kernel of
+    :func:`njit_contract`, :func:`njit_exact` and :func:`njit_parallel` now compiles with
+    the SLP vectoriser on by itself, :func:`_slp_compiled`)."""
+    return dispatcher(*args)
 
 
 def prange(*args):

@@ -81,6 +81,7 @@ from wheelvib.analysis.step import (
     STEP_ALPHA,
     correct,
     finish,
+    padded_length,
     predict,
     solve_lanes,
     step_coefficients,
@@ -366,7 +367,7 @@ def _step_maps(mats: dict[str, np.ndarray], dt: float, s: NewmarkScheme):
         inv = np.linalg.inv(m_eff)
     except np.linalg.LinAlgError:
         raise ParameterError("a configuration has a singular effective mass matrix") from None
-    npad = 8 * ((n + 7) // 8)
+    npad = padded_length(n)
 
     def pad(m: np.ndarray) -> np.ndarray:
         out = np.zeros((n_config, m.shape[2], npad))
@@ -375,7 +376,7 @@ def _step_maps(mats: dict[str, np.ndarray], dt: float, s: NewmarkScheme):
 
     PuT = pad(inv @ B)
     PsT = np.concatenate([pad(inv @ K), pad(inv @ C)], axis=1)
-    PrT = pad(inv @ M) if al != 0.0 else np.zeros((n_config, n, npad))
+    PrT = pad(inv @ M) if al != 0.0 else np.zeros((n_config, 0, npad))
     coef = step_coefficients(s.beta, s.gamma, al, dt)
     return PuT, PsT, PrT, coef, npad
 

@@ -64,6 +64,7 @@ from wheelvib.analysis.step import (
     STEP_ONEP,
     correct,
     finish,
+    padded_length,
     predict,
     solve,
     step_coefficients,
@@ -99,29 +100,20 @@ OUTPUTS = ("displacement", "velocity", "acceleration")
 
 # ----------------------------------------------------------------------------- kernels
 def _write_sample(k, x, v, a, r, hht, sel, X, V, Acc, direct):  # pragma: no cover - compiled
-    """Row k of the outputs: columns ``sel`` of x, v and the written acceleration (r for
-    HHT); an output with 0 rows is not written; ``direct``: all of them, model order."""
-    out_a = r if hht else a
-    if direct:
-        Xk = X[k]
-        Vk = V[k]
-        Ak = Acc[k]
-        for i in range(sel.shape[0]):
-            Xk[i] = x[i]
-            Vk[i] = v[i]
-            Ak[i] = out_a[i]
-    else:
-        wx = X.shape[0] > 0
-        wv = V.shape[0] > 0
-        wa = Acc.shape[0] > 0
-        for i in range(sel.shape[0]):
-            s = sel[i]
-            if wx:
-                X[k, i] = x[s]
-            if wv:
-                V[k, i] = v[s]
-            if wa:
-                Acc[k, i] = out_a[s]
+    """Row k of the outputs: columns ``sel`` of x, v and the acceleration written out, r
+    (the equilibrium acceleration, which :func:`wheelvib.analysis.step.finish` keeps equal
+    to a for plain Newmark); an output with 0 rows is not written. ``a``, ``hht`` and
+    ``direct`` are not needed any more (kept for the callers). No ``if``: the output
+    counts are products (module :mod:`wheelvib.analysis.step`, "the helpers hold no if")."""
+    nx = min(X.shape[0], 1) * sel.shape[0]
+    nv = min(V.shape[0], 1) * sel.shape[0]
+    na = min(Acc.shape[0], 1) * sel.shape[0]
+    for i in range(nx):
+        X[k, i] = x[sel[i]]
+    for i in range(nv):
+        V[k, i] = v[sel[i]]
+    for i in range(na):
+        Acc[k, i] = r[sel[i]]
 
 
 def _direct_output(sel, X, V, Acc, n):  # pragma: no cover - compiled
@@ -151,7 +143,7 @@ def _newmark_loop(
     model are passed as two arrays, so they need not be copied into one.
 
     Maps: :meth:`NewmarkKernel.padded` (transposed, zero-padded to ``npad`` >= n lanes, a
-    multiple of 8); ``c``: the coefficient record of
+    multiple of :data:`~wheelvib.analysis.step.BLOCK`); ``c``: the coefficient record of
     :func:`wheelvib.analysis.step.step_coefficients`. ``x, v, a, r`` (length npad) hold the
     state and are updated in place; ``r`` is the equilibrium acceleration
     M^-1 (F - C v - K x), which for HHT differs from the algorithm's own ``a`` and is the
@@ -308,11 +300,13 @@ class NewmarkKernel:
 
     @property
     def npad(self) -> int:
-        """Padded length of the compiled loops (multiple of 8, >= n)."""
-        return 8 * ((self.n + 7) // 8)
+        """Padded length of the compiled loops (a multiple of
+        :data:`wheelvib.analysis.step.BLOCK`, >= n)."""
+        return padded_length(self.n)
 
     def padded(self) -> tuple[np.ndarray, ...]:
-        """(PuT, PsT, PrT): transposed, zero-padded maps for the compiled loop."""
+        """(PuT, PsT, PrT): transposed, zero-padded maps for the compiled loop; PrT has no
+        rows for plain Newmark (:func:`wheelvib.analysis.step.solve`)."""
         n, npad = self.n, self.npad
 
         def pad(m: np.ndarray) -> np.ndarray:
@@ -320,7 +314,8 @@ class NewmarkKernel:
             out[:, :n] = m.T
             return out
 
-        return pad(self.Pu), np.vstack([pad(self.Px), pad(self.Pv)]), pad(self.Pr)
+        PrT = pad(self.Pr) if self.scheme.alpha != 0.0 else np.zeros((0, npad))
+        return pad(self.Pu), np.vstack([pad(self.Px), pad(self.Pv)]), PrT
 
     def padded_state(
         self, x: np.ndarray, v: np.ndarray, a: np.ndarray, r: np.ndarray
@@ -397,15 +392,22 @@ def _run_kernel(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     U = np.ascontiguousarray(U, dtype=float)
     N = U.shape[0]
-    U2 = np.empty((N, 0)) if U2 is None else np.ascontiguousarray(U2, dtype=float)
+    PuT, PsT, PrT = kern.padded()
+    if U2 is None:  # a force input: the solve's input pairs (U[k, j], 0) with zero rows
+        u0 = U[0]
+        U2 = np.zeros_like(U)
+        PuT = np.vstack([PuT, np.zeros_like(PuT)])
+    else:
+        U2 = np.ascontiguousarray(U2, dtype=float)
+        u0 = np.concatenate([U[0], U2[0]])
     n = kern.n
     sel = np.arange(n) if sel is None else np.asarray(sel, np.int64)
     shapes = {o: ((N, sel.size) if o in outputs else (0, sel.size)) for o in OUTPUTS}
     X = np.empty(shapes["displacement"])
     V = np.empty(shapes["velocity"])
     Acc = np.empty(shapes["acceleration"])
-    state = kern.padded_state(*kern.initial_state(np.concatenate([U[0], U2[0]]), x0, v0))
-    call_newmark(*kern.padded(), kern.coefficients, U, U2, 1, *state, sel, X, V, Acc)
+    state = kern.padded_state(*kern.initial_state(u0, x0, v0))
+    call_newmark(PuT, PsT, PrT, kern.coefficients, U, U2, 1, *state, sel, X, V, Acc)
     check_state(state, kern)
     return X, V, Acc
 

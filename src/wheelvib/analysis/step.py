@@ -91,6 +91,7 @@ import numpy as np
 from wheelvib.jit import njit_inline
 
 __all__ = [
+    "BLOCK",
     "LANES",
     "N_STEP",
     "STEP_ALPHA",
@@ -103,6 +104,7 @@ __all__ = [
     "correct",
     "finish",
     "predict",
+    "padded_length",
     "solve",
     "solve_lanes",
     "step_coefficients",
@@ -140,106 +142,145 @@ def step_coefficients(beta: float, gamma: float, alpha: float, dt: float) -> np.
     return c
 
 
+# ----------------------------------------------------------------------------- padding
+#: Lanes of one block of the single-configuration solve (:func:`solve`): four AVX2
+#: registers of float64. The padded length ``npad`` of the maps and state vectors is a
+#: multiple of it (:func:`padded_length`).
+BLOCK = 16
+
+
+def padded_length(n: int) -> int:
+    """The padded lane count of an n-body model: n rounded up to a multiple of BLOCK."""
+    return BLOCK * ((int(n) + BLOCK - 1) // BLOCK)
+
+
 # ----------------------------------------------------------------------------- predictor
+# The helpers hold no ``if``: a conditional inside a helper that numba inlines
+# (``inline="always"``) makes the array arguments' reference counts live across the
+# branch, and numba's reference-count pruning then leaves calls to NRT_incref/NRT_decref
+# (atomic operations) in every step (module docstring, "Why the step was slow").
 @njit_inline
 def predict(c, x, v, a, xt, vt, an):  # pragma: no cover - compiled
     """Predictors x~, v~ (seed paper eqs. 17, 20 without the a_{n+1} terms) into ``xt``,
-    ``vt``; ``an`` is cleared for the solve. Any lane layout (elementwise)."""
+    ``vt``. Any lane layout (elementwise). ``an`` is not read (the solve writes every
+    lane of it)."""
     dt = c[STEP_DT]
     cx = c[STEP_CX]
     cv = c[STEP_CV]
     for i in range(x.shape[0]):
         xt[i] = x[i] + dt * v[i] + cx * a[i]
         vt[i] = v[i] + cv * a[i]
-        an[i] = 0.0
 
 
 # ----------------------------------------------------------------------------- solve
 @njit_inline
-def _input_terms(PuT, U, U2, k, an):  # pragma: no cover - compiled
-    """an += P_u [U[k]; U2[k]]."""
-    nl = an.shape[0]
-    p = U.shape[1]
-    p2 = U2.shape[1]
-    if p2 == p:  # base inputs: y0 and y0' side by side, in pairs
-        j = 0
-        while j + 3 < p:
-            u0, u1, u2, u3 = U[k, j], U[k, j + 1], U[k, j + 2], U[k, j + 3]
-            w0, w1, w2, w3 = U2[k, j], U2[k, j + 1], U2[k, j + 2], U2[k, j + 3]
-            for i in range(nl):
-                an[i] += (
-                    (PuT[j, i] * u0 + PuT[p + j, i] * w0)
-                    + (PuT[j + 1, i] * u1 + PuT[p + j + 1, i] * w1)
-                ) + (
-                    (PuT[j + 2, i] * u2 + PuT[p + j + 2, i] * w2)
-                    + (PuT[j + 3, i] * u3 + PuT[p + j + 3, i] * w3)
-                )
-            j += 4
-        while j < p:
-            uj = U[k, j]
-            wj = U2[k, j]
-            for i in range(nl):
-                an[i] += PuT[j, i] * uj + PuT[p + j, i] * wj
-            j += 1
-    else:  # a force input U (p = n) and optional extra columns U2
-        for j in range(p):
-            uj = U[k, j]
-            for i in range(nl):
-                an[i] += PuT[j, i] * uj
-        for j in range(p2):
-            uj = U2[k, j]
-            for i in range(nl):
-                an[i] += PuT[p + j, i] * uj
+def _add4(s, g):  # pragma: no cover - compiled
+    return (s[0] + g[0], s[1] + g[1], s[2] + g[2], s[3] + g[3])
 
 
 @njit_inline
-def _state_terms(PsT, xt, vt, an):  # pragma: no cover - compiled
-    """an -= P_x x~ + P_v v~ (xt[j], vt[j] broadcast over the lanes)."""
-    nl = an.shape[0]
-    n = PsT.shape[0] // 2
-    j = 0
-    while j + 3 < n:
-        x0, x1, x2, x3 = xt[j], xt[j + 1], xt[j + 2], xt[j + 3]
-        v0, v1, v2, v3 = vt[j], vt[j + 1], vt[j + 2], vt[j + 3]
-        for i in range(nl):
-            an[i] -= (
-                (PsT[j, i] * x0 + PsT[n + j, i] * v0)
-                + (PsT[j + 1, i] * x1 + PsT[n + j + 1, i] * v1)
-            ) + (
-                (PsT[j + 2, i] * x2 + PsT[n + j + 2, i] * v2)
-                + (PsT[j + 3, i] * x3 + PsT[n + j + 3, i] * v3)
-            )
-        j += 4
-    while j < n:
-        xj = xt[j]
-        vj = vt[j]
-        for i in range(nl):
-            an[i] -= PsT[j, i] * xj + PsT[n + j, i] * vj
-        j += 1
+def _sub4(s, g):  # pragma: no cover - compiled
+    return (s[0] - g[0], s[1] - g[1], s[2] - g[2], s[3] - g[3])
 
 
 @njit_inline
-def _hht_terms(PrT, c, r, an):  # pragma: no cover - compiled
-    """HHT-alpha: an = (1 + alpha) an - alpha P_r r_n."""
-    onep = c[STEP_ONEP]
-    alpha = c[STEP_ALPHA]
-    nl = an.shape[0]
-    for i in range(nl):
-        an[i] *= onep
+def _mul4(s, f):  # pragma: no cover - compiled
+    return (s[0] * f, s[1] * f, s[2] * f, s[3] * f)
+
+
+@njit_inline
+def _pair4(P, o, j, i, u, w):  # pragma: no cover - compiled
+    """P[j, i:i+4] u + P[o + j, i:i+4] w: one column pair of :func:`solve`, four lanes."""
+    return (
+        P[j, i] * u + P[o + j, i] * w,
+        P[j, i + 1] * u + P[o + j, i + 1] * w,
+        P[j, i + 2] * u + P[o + j, i + 2] * w,
+        P[j, i + 3] * u + P[o + j, i + 3] * w,
+    )
+
+
+@njit_inline
+def _hht4(PrT, r, alpha, i, s):  # pragma: no cover - compiled
+    """s - sum_j P_r[j, i:i+4] (alpha r_j), j in order (no rows: plain Newmark)."""
     for j in range(PrT.shape[0]):
         rj = alpha * r[j]
-        for i in range(nl):
-            an[i] -= PrT[j, i] * rj
+        s = (
+            s[0] - PrT[j, i] * rj,
+            s[1] - PrT[j, i + 1] * rj,
+            s[2] - PrT[j, i + 2] * rj,
+            s[3] - PrT[j, i + 3] * rj,
+        )
+    return s
+
+
+@njit_inline
+def _store4(an, i, s):  # pragma: no cover - compiled
+    an[i] = s[0]
+    an[i + 1] = s[1]
+    an[i + 2] = s[2]
+    an[i + 3] = s[3]
+
+
+@njit_inline
+def _lane1(PuT, PsT, PrT, U, U2, k, xt, vt, r, onep, alpha, i):  # pragma: no cover - compiled
+    """Lane i of :func:`solve` alone, the same terms in the same order (the lanes after
+    the blocks of 16)."""
+    n = PsT.shape[0] // 2
+    p = U.shape[1]
+    s = 0.0
+    for j in range(p):
+        s = s + (PuT[j, i] * U[k, j] + PuT[p + j, i] * U2[k, j])
+    for j in range(n):
+        s = s - (PsT[j, i] * xt[j] + PsT[n + j, i] * vt[j])
+    s = s * onep
+    for j in range(PrT.shape[0]):
+        s = s - PrT[j, i] * (alpha * r[j])
+    return s
 
 
 @njit_inline
 def solve(PuT, PsT, PrT, c, U, U2, k, xt, vt, r, an):  # pragma: no cover - compiled
     """The step's linear solve: an = M_eff^-1 [(1 + alpha)(F_{n+1} - C v~ - K x~) -
-    alpha M r_n] through the precomputed maps (module docstring), input sample k."""
-    _input_terms(PuT, U, U2, k, an)
-    _state_terms(PsT, xt, vt, an)
-    if c[STEP_ALPHA] != 0.0:
-        _hht_terms(PrT, c, r, an)
+    alpha M r_n] through the precomputed maps (module docstring), input sample k.
+
+    Maps ``PuT`` (2 p, npad) = [P_y0^T; P_y0'^T] (input pairs U[k, j], U2[k, j]; a force
+    input is passed as U2 = 0 with zero rows), ``PsT`` (2 n, npad), ``PrT`` (n, npad) for
+    HHT-alpha or (0, npad) for plain Newmark. Every lane of ``an`` is written. Per lane:
+    plus the input pairs P_y0[i, j] y0_j + P_y0'[i, j] y0'_j, j in order, minus the state
+    pairs P_x[i, j] x~_j + P_v[i, j] v~_j, j in order, times (1 + alpha) (exactly 1 for
+    plain Newmark), minus P_r[i, j] alpha r_j, j in order. The lanes of a block of
+    :data:`BLOCK` are held in four register tuples (never in memory) while the columns are
+    added, which the SLP vectoriser packs into four AVX2 registers; lanes beyond the last
+    whole block one by one (:func:`_lane1`, the same order)."""
+    npad = an.shape[0]
+    n = PsT.shape[0] // 2
+    p = U.shape[1]
+    onep = c[STEP_ONEP]
+    alpha = c[STEP_ALPHA]
+    z = (0.0, 0.0, 0.0, 0.0)
+    for blk in range(npad // BLOCK):
+        i = blk * BLOCK
+        s0, s1, s2, s3 = z, z, z, z
+        for j in range(p):
+            u0 = U[k, j]
+            w0 = U2[k, j]
+            s0 = _add4(s0, _pair4(PuT, p, j, i, u0, w0))
+            s1 = _add4(s1, _pair4(PuT, p, j, i + 4, u0, w0))
+            s2 = _add4(s2, _pair4(PuT, p, j, i + 8, u0, w0))
+            s3 = _add4(s3, _pair4(PuT, p, j, i + 12, u0, w0))
+        for j in range(n):
+            x0 = xt[j]
+            v0 = vt[j]
+            s0 = _sub4(s0, _pair4(PsT, n, j, i, x0, v0))
+            s1 = _sub4(s1, _pair4(PsT, n, j, i + 4, x0, v0))
+            s2 = _sub4(s2, _pair4(PsT, n, j, i + 8, x0, v0))
+            s3 = _sub4(s3, _pair4(PsT, n, j, i + 12, x0, v0))
+        _store4(an, i, _hht4(PrT, r, alpha, i, _mul4(s0, onep)))
+        _store4(an, i + 4, _hht4(PrT, r, alpha, i + 4, _mul4(s1, onep)))
+        _store4(an, i + 8, _hht4(PrT, r, alpha, i + 8, _mul4(s2, onep)))
+        _store4(an, i + 12, _hht4(PrT, r, alpha, i + 12, _mul4(s3, onep)))
+    for i in range(BLOCK * (npad // BLOCK), npad):
+        an[i] = _lane1(PuT, PsT, PrT, U, U2, k, xt, vt, r, onep, alpha, i)
 
 
 # ----------------------------------------------------------------------------- corrector
@@ -257,15 +298,13 @@ def correct(c, x, v, xt, vt, an):  # pragma: no cover - compiled
 
 @njit_inline
 def finish(c, a, r, an):  # pragma: no cover - compiled
-    """a_{n+1} = an and, for HHT-alpha, the equilibrium acceleration
-    r_{n+1} = (a_{n+1} + alpha r_n) / (1 + alpha) (module docstring)."""
+    """a_{n+1} = an and the equilibrium acceleration r_{n+1} = (a_{n+1} + alpha r_n) /
+    (1 + alpha) (module docstring); for plain Newmark (alpha = 0) that is r_{n+1} = a_{n+1}
+    exactly (r_n 0 + a_{n+1} / 1), computed without a branch."""
     onep = c[STEP_ONEP]
-    alpha = c[STEP_ALPHA]
-    if alpha != 0.0:
-        rfac = alpha / onep
-        for i in range(a.shape[0]):
-            r[i] = r[i] * rfac + an[i] / onep
+    rfac = c[STEP_ALPHA] / onep
     for i in range(a.shape[0]):
+        r[i] = r[i] * rfac + an[i] / onep
         a[i] = an[i]
 
 
@@ -273,62 +312,6 @@ def finish(c, a, r, an):  # pragma: no cover - compiled
 #: Configurations per vector in the batch's configuration-lane layout (the lane helpers
 #: below): one 256-bit AVX2 register of float64.
 LANES = 4
-
-
-@njit_inline
-def _sub4(s, g):  # pragma: no cover - compiled
-    return (s[0] - g[0], s[1] - g[1], s[2] - g[2], s[3] - g[3])
-
-
-@njit_inline
-def _add4(s, g):  # pragma: no cover - compiled
-    return (s[0] + g[0], s[1] + g[1], s[2] + g[2], s[3] + g[3])
-
-
-@njit_inline
-def _input_group(P, p, j, i, u0, u1, u2, u3, w0, w1, w2, w3):  # pragma: no cover - compiled
-    """Four input terms of row i, every lane, grouped as :func:`_input_terms` adds them."""
-    return (
-        ((P[j, i, 0] * u0 + P[p + j, i, 0] * w0)
-         + (P[j + 1, i, 0] * u1 + P[p + j + 1, i, 0] * w1))
-        + ((P[j + 2, i, 0] * u2 + P[p + j + 2, i, 0] * w2)
-           + (P[j + 3, i, 0] * u3 + P[p + j + 3, i, 0] * w3)),
-        ((P[j, i, 1] * u0 + P[p + j, i, 1] * w0)
-         + (P[j + 1, i, 1] * u1 + P[p + j + 1, i, 1] * w1))
-        + ((P[j + 2, i, 1] * u2 + P[p + j + 2, i, 1] * w2)
-           + (P[j + 3, i, 1] * u3 + P[p + j + 3, i, 1] * w3)),
-        ((P[j, i, 2] * u0 + P[p + j, i, 2] * w0)
-         + (P[j + 1, i, 2] * u1 + P[p + j + 1, i, 2] * w1))
-        + ((P[j + 2, i, 2] * u2 + P[p + j + 2, i, 2] * w2)
-           + (P[j + 3, i, 2] * u3 + P[p + j + 3, i, 2] * w3)),
-        ((P[j, i, 3] * u0 + P[p + j, i, 3] * w0)
-         + (P[j + 1, i, 3] * u1 + P[p + j + 1, i, 3] * w1))
-        + ((P[j + 2, i, 3] * u2 + P[p + j + 2, i, 3] * w2)
-           + (P[j + 3, i, 3] * u3 + P[p + j + 3, i, 3] * w3)),
-    )  # fmt: skip
-
-
-@njit_inline
-def _state_group(P, n, j, i, xt, vt):  # pragma: no cover - compiled
-    """Four state terms of row i, every lane, grouped as :func:`_state_terms` adds them."""
-    return (
-        ((P[j, i, 0] * xt[j, 0] + P[n + j, i, 0] * vt[j, 0])
-         + (P[j + 1, i, 0] * xt[j + 1, 0] + P[n + j + 1, i, 0] * vt[j + 1, 0]))
-        + ((P[j + 2, i, 0] * xt[j + 2, 0] + P[n + j + 2, i, 0] * vt[j + 2, 0])
-           + (P[j + 3, i, 0] * xt[j + 3, 0] + P[n + j + 3, i, 0] * vt[j + 3, 0])),
-        ((P[j, i, 1] * xt[j, 1] + P[n + j, i, 1] * vt[j, 1])
-         + (P[j + 1, i, 1] * xt[j + 1, 1] + P[n + j + 1, i, 1] * vt[j + 1, 1]))
-        + ((P[j + 2, i, 1] * xt[j + 2, 1] + P[n + j + 2, i, 1] * vt[j + 2, 1])
-           + (P[j + 3, i, 1] * xt[j + 3, 1] + P[n + j + 3, i, 1] * vt[j + 3, 1])),
-        ((P[j, i, 2] * xt[j, 2] + P[n + j, i, 2] * vt[j, 2])
-         + (P[j + 1, i, 2] * xt[j + 1, 2] + P[n + j + 1, i, 2] * vt[j + 1, 2]))
-        + ((P[j + 2, i, 2] * xt[j + 2, 2] + P[n + j + 2, i, 2] * vt[j + 2, 2])
-           + (P[j + 3, i, 2] * xt[j + 3, 2] + P[n + j + 3, i, 2] * vt[j + 3, 2])),
-        ((P[j, i, 3] * xt[j, 3] + P[n + j, i, 3] * vt[j, 3])
-         + (P[j + 1, i, 3] * xt[j + 1, 3] + P[n + j + 1, i, 3] * vt[j + 1, 3]))
-        + ((P[j + 2, i, 3] * xt[j + 2, 3] + P[n + j + 2, i, 3] * vt[j + 2, 3])
-           + (P[j + 3, i, 3] * xt[j + 3, 3] + P[n + j + 3, i, 3] * vt[j + 3, 3])),
-    )  # fmt: skip
 
 
 @njit_inline
@@ -354,7 +337,7 @@ def _input_one(P, p, j, i, uj, wj):  # pragma: no cover - compiled
 
 
 @njit_inline
-def _store4(an, i, s):  # pragma: no cover - compiled
+def _store_lanes(an, i, s):  # pragma: no cover - compiled
     an[i, 0] = s[0]
     an[i, 1] = s[1]
     an[i, 2] = s[2]
@@ -362,83 +345,77 @@ def _store4(an, i, s):  # pragma: no cover - compiled
 
 
 @njit_inline
-def _rows_input(PuT, U, U2, k, i, s0, s1, s2, s3, nr):  # pragma: no cover - compiled
-    """Input terms of rows i .. i + nr - 1 (nr = 1 or 4), added to s0 .. s3."""
+def _hht_lanes(PrT, r, onep, alpha, i, s):  # pragma: no cover - compiled
+    """(1 + alpha) s - sum_j P_r[j, i] (alpha r_j) of row i, every lane (:func:`_hht4`)."""
+    s = _mul4(s, onep)
+    for j in range(PrT.shape[0]):
+        s = (
+            s[0] - PrT[j, i, 0] * (alpha * r[j, 0]),
+            s[1] - PrT[j, i, 1] * (alpha * r[j, 1]),
+            s[2] - PrT[j, i, 2] * (alpha * r[j, 2]),
+            s[3] - PrT[j, i, 3] * (alpha * r[j, 3]),
+        )
+    return s
+
+
+@njit_inline
+def _rows4(PuT, PsT, U, U2, k, xt, vt, i):  # pragma: no cover - compiled
+    """Input and state terms of rows i .. i + 3, every lane, in the order of
+    :func:`solve`; one pass over the state serves the four rows (each x~_j, v~_j loaded
+    once per pass)."""
     p = U.shape[1]
-    j = 0
-    while j + 3 < p:
-        u0, u1, u2, u3 = U[k, j], U[k, j + 1], U[k, j + 2], U[k, j + 3]
-        w0, w1, w2, w3 = U2[k, j], U2[k, j + 1], U2[k, j + 2], U2[k, j + 3]
-        s0 = _add4(s0, _input_group(PuT, p, j, i, u0, u1, u2, u3, w0, w1, w2, w3))
-        if nr == 4:
-            s1 = _add4(s1, _input_group(PuT, p, j, i + 1, u0, u1, u2, u3, w0, w1, w2, w3))
-            s2 = _add4(s2, _input_group(PuT, p, j, i + 2, u0, u1, u2, u3, w0, w1, w2, w3))
-            s3 = _add4(s3, _input_group(PuT, p, j, i + 3, u0, u1, u2, u3, w0, w1, w2, w3))
-        j += 4
-    while j < p:
+    n = PsT.shape[0] // 2
+    z = (0.0, 0.0, 0.0, 0.0)
+    s0, s1, s2, s3 = z, z, z, z
+    for j in range(p):
         uj = U[k, j]
         wj = U2[k, j]
         s0 = _add4(s0, _input_one(PuT, p, j, i, uj, wj))
-        if nr == 4:
-            s1 = _add4(s1, _input_one(PuT, p, j, i + 1, uj, wj))
-            s2 = _add4(s2, _input_one(PuT, p, j, i + 2, uj, wj))
-            s3 = _add4(s3, _input_one(PuT, p, j, i + 3, uj, wj))
-        j += 1
+        s1 = _add4(s1, _input_one(PuT, p, j, i + 1, uj, wj))
+        s2 = _add4(s2, _input_one(PuT, p, j, i + 2, uj, wj))
+        s3 = _add4(s3, _input_one(PuT, p, j, i + 3, uj, wj))
+    for j in range(n):
+        s0 = _sub4(s0, _state_one(PsT, n, j, i, xt, vt))
+        s1 = _sub4(s1, _state_one(PsT, n, j, i + 1, xt, vt))
+        s2 = _sub4(s2, _state_one(PsT, n, j, i + 2, xt, vt))
+        s3 = _sub4(s3, _state_one(PsT, n, j, i + 3, xt, vt))
     return s0, s1, s2, s3
 
 
 @njit_inline
-def _rows_state(PsT, xt, vt, i, s0, s1, s2, s3, nr):  # pragma: no cover - compiled
-    """State terms of rows i .. i + nr - 1 (nr = 1 or 4), subtracted from s0 .. s3; one
-    pass over the state serves all the rows (each x~_j, v~_j loaded once per pass)."""
+def _row1(PuT, PsT, U, U2, k, xt, vt, i):  # pragma: no cover - compiled
+    """Input and state terms of row i alone, every lane (the rows after the fours)."""
+    p = U.shape[1]
     n = PsT.shape[0] // 2
-    j = 0
-    while j + 3 < n:
-        s0 = _sub4(s0, _state_group(PsT, n, j, i, xt, vt))
-        if nr == 4:
-            s1 = _sub4(s1, _state_group(PsT, n, j, i + 1, xt, vt))
-            s2 = _sub4(s2, _state_group(PsT, n, j, i + 2, xt, vt))
-            s3 = _sub4(s3, _state_group(PsT, n, j, i + 3, xt, vt))
-        j += 4
-    while j < n:
+    s0 = (0.0, 0.0, 0.0, 0.0)
+    for j in range(p):
+        s0 = _add4(s0, _input_one(PuT, p, j, i, U[k, j], U2[k, j]))
+    for j in range(n):
         s0 = _sub4(s0, _state_one(PsT, n, j, i, xt, vt))
-        if nr == 4:
-            s1 = _sub4(s1, _state_one(PsT, n, j, i + 1, xt, vt))
-            s2 = _sub4(s2, _state_one(PsT, n, j, i + 2, xt, vt))
-            s3 = _sub4(s3, _state_one(PsT, n, j, i + 3, xt, vt))
-        j += 1
-    return s0, s1, s2, s3
+    return s0
 
 
 @njit_inline
 def solve_lanes(PuT, PsT, PrT, c, U, U2, k, xt, vt, r, an):  # pragma: no cover - compiled
     """:func:`solve` of LANES configurations: maps ``PuT`` (2 p, n, LANES), ``PsT``
-    (2 n, n, LANES) = [P_x^T; P_v^T], ``PrT`` (n, n, LANES) (HHT), each configuration's map
-    in its lane; state arrays (n, LANES); base inputs U, U2 (N, p) shared by the lanes.
+    (2 n, n, LANES) = [P_x^T; P_v^T], ``PrT`` (n or 0, n, LANES) (HHT or plain Newmark),
+    each configuration's map in its lane; state arrays (n, LANES); base inputs U, U2
+    (N, p) shared by the lanes.
 
     Every lane adds the terms in the order and groups of :func:`solve` (so each lane is
     bit for bit the single-configuration step), the accumulators held in registers for
-    four rows at a time (one load of x~_j, v~_j per four rows)."""
+    four rows at a time (one load of x~_j, v~_j per four rows); no branch (module
+    docstring)."""
     n = an.shape[0]
-    z = (0.0, 0.0, 0.0, 0.0)
-    i = 0
-    while i < n:
-        nr = 4 if i + 3 < n else 1
-        s0, s1, s2, s3 = _rows_input(PuT, U, U2, k, i, z, z, z, z, nr)
-        s0, s1, s2, s3 = _rows_state(PsT, xt, vt, i, s0, s1, s2, s3, nr)
-        _store4(an, i, s0)
-        if nr == 4:
-            _store4(an, i + 1, s1)
-            _store4(an, i + 2, s2)
-            _store4(an, i + 3, s3)
-        i += nr
-    if c[STEP_ALPHA] != 0.0:
-        onep = c[STEP_ONEP]
-        alpha = c[STEP_ALPHA]
-        for i in range(n):
-            for q in range(LANES):
-                an[i, q] *= onep
-        for j in range(PrT.shape[0]):
-            for i in range(n):
-                for q in range(LANES):
-                    an[i, q] -= PrT[j, i, q] * (alpha * r[j, q])
+    onep = c[STEP_ONEP]
+    alpha = c[STEP_ALPHA]
+    for b in range(n // 4):
+        i = 4 * b
+        s0, s1, s2, s3 = _rows4(PuT, PsT, U, U2, k, xt, vt, i)
+        _store_lanes(an, i, _hht_lanes(PrT, r, onep, alpha, i, s0))
+        _store_lanes(an, i + 1, _hht_lanes(PrT, r, onep, alpha, i + 1, s1))
+        _store_lanes(an, i + 2, _hht_lanes(PrT, r, onep, alpha, i + 2, s2))
+        _store_lanes(an, i + 3, _hht_lanes(PrT, r, onep, alpha, i + 3, s3))
+    for i in range(4 * (n // 4), n):
+        s0 = _row1(PuT, PsT, U, U2, k, xt, vt, i)
+        _store_lanes(an, i, _hht_lanes(PrT, r, onep, alpha, i, s0))
