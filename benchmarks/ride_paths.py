@@ -138,6 +138,37 @@ def report_lines(res: dict) -> list[str]:
         f"  textbook numpy loop {res['textbook_us_per_step']:.2f} us/step "
         f"(cpu {res['textbook_cpu_us_per_step']:.2f})"
     )
+    out.extend(floor_lines(res))
+    return out
+
+
+#: Issue 24 floors: a summary-only ride (any road, its inputs included) [us/step], and the
+#: contact and spectra rides relative to it.
+SUMMARY_FLOOR_US = 0.15
+OTHER_OVER_SUMMARY = 1.5
+
+
+def floor_lines(res: dict) -> list[str]:
+    """The issue 24 per-step floors against this run's figures (wall and CPU)."""
+    rows = {r["name"]: r for r in res["rows"]}
+    out = []
+    for key in ("us_per_step", "cpu_us_per_step"):
+        summ = [r[key] for n, r in rows.items() if n.startswith("summary, ")]
+        worst = max(summ)
+        base = rows[f"summary, {LABELS['sine']}"][key]
+        others = [
+            rows[n][key] / base
+            for n in rows
+            if n.startswith(("contact", "spectra")) and not n.startswith("contact + spectra")
+        ]
+        ok = "ok" if worst <= SUMMARY_FLOOR_US else "no"
+        ok2 = "ok" if others and max(others) <= OTHER_OVER_SUMMARY else "no"
+        label = "wall" if key == "us_per_step" else "cpu "
+        out.append(
+            f"  floor ({label}): summary-only ride <= {SUMMARY_FLOOR_US} us/step on every road: "
+            f"worst {worst:.3f} {ok}; contact, spectra <= {OTHER_OVER_SUMMARY}x the sine "
+            f"summary: worst {max(others) if others else float('nan'):.2f}x {ok2}"
+        )
     return out
 
 

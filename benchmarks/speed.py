@@ -34,6 +34,12 @@ def _median_slope(func, n1: int, n2: int, reps: int) -> tuple[float, list[float]
     return statistics.median(slopes), slopes, statistics.median(cpu)
 
 
+#: Issue 24 floors: the batch kernel [us per configuration-step] and the latency chain of
+#: one 13-DOF step (predict -> solve -> correct -> next predict) [us per step].
+BATCH_FLOOR_US = 0.05
+STEP_FLOOR_US = (0.03, 0.05)
+
+
 # ----------------------------------------------------------------------------- paths
 def _cli_simulate(duration_s: float) -> dict:
     from wheelvib.cli import main
@@ -402,6 +408,16 @@ def report_lines(results: dict) -> list[str]:
                 f"{r['name']:72s} {r['us_per_step']:9.3f} {r['cpu_us_per_step']:7.3f} "
                 f"{r['textbook_over_this']:10.0f}"
             )
+        step_rows = {r["name"]: r for r in p["rows"]}
+        comp = step_rows.get("kernel, compute only (outputs preallocated)")
+        fus = step_rows.get("fused summary-only (fused_summary, Wk + all metrics)")
+        if comp and fus:
+            lines.append(
+                f"floor (issue 24): the step's dependency chain, ~{STEP_FLOOR_US[0]}-"
+                f"{STEP_FLOOR_US[1]} us/step (13 DOF); compute only {comp['us_per_step']:.3f} "
+                f"(cpu {comp['cpu_us_per_step']:.3f}), fused summary {fus['us_per_step']:.3f} "
+                f"(cpu {fus['cpu_us_per_step']:.3f}) us/step"
+            )
         lines.append(
             "targets (issue 12): CLI summary-only <= 0.2 us/step and >= 100x the textbook loop; "
             f"fused vs unfused max rel. diff {p['fused_vs_unfused_max_rel_diff']:.1e} "
@@ -444,4 +460,9 @@ def report_lines(results: dict) -> list[str]:
                 )
                 + f"; body lanes / configuration lanes {lay['bodies'] / lay['lanes']:.2f}"
             )
+        per = b["us_per_configuration_step"]
+        lines.append(
+            f"  floor (issue 24): batch <= {BATCH_FLOOR_US} us per configuration-step: "
+            f"{per:.3f} {'ok' if per <= BATCH_FLOOR_US else 'no'}"
+        )
     return lines

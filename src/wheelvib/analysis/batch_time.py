@@ -20,9 +20,10 @@ Layout. The default kernel (:func:`_lanes_core`, ``layout="lanes"``) steps LANES
 configurations side by side, the configuration the innermost, contiguous axis of every
 array: the step by the lane helpers of :mod:`wheelvib.analysis.step`, then the weighting and
 metric reductions of :func:`wheelvib.analysis.fused._fused_core`; the solve's multiply-adds
-compile to packed AVX2 instructions over the four configurations (``inspect_asm``: 80 packed
-ymm multiply-adds; the remainder row, the filter and the reductions stay partly scalar, but
-four independent recursions overlap); blocks of four run in parallel (numba ``prange``).
+compile to packed AVX2 instructions over the four configurations (SLP vectoriser, on for
+every wheelvib kernel: :mod:`wheelvib.jit`), four independent recursions overlapping; the
+step holds no branch (:mod:`wheelvib.analysis.step`, "Why the step was slow"); blocks of
+four run in parallel (numba ``prange``).
 Per lane the operations and their order are those of the single-configuration fused kernel,
 so every configuration's numbers are bit for bit those of ``layout="bodies"`` (each
 configuration by ``_fused_core``, one lane per body), tested. ``bodies=`` restricts the
@@ -89,7 +90,7 @@ from wheelvib.analysis.step import (
 from wheelvib.analysis.timestep import check_time_step
 from wheelvib.errors import InputDataError, ParameterError, TimeStepError
 from wheelvib.excitation.base import WheelInputs
-from wheelvib.jit import call_slp_vectorized, njit_contract, njit_parallel, prange, warn_fallback
+from wheelvib.jit import njit_contract, njit_parallel, prange, warn_fallback
 from wheelvib.model.assembly import SystemMatrices
 from wheelvib.model.topology import Model
 
@@ -597,8 +598,7 @@ class _LaneRun:
         self.ist = np.zeros((nb, N_IST), dtype=np.int64)
 
     def advance(self, Y, Yd, start, sos, stat_from):
-        call_slp_vectorized(
-            _lanes_compiled,
+        _lanes_compiled(
             self.PuT, self.PsT, self.PrT, self.coef, Y, Yd, start, *self.xs, sos, self.wb,
             self.zf, self.ring, self.acc, self.ist, stat_from,
         )  # fmt: skip

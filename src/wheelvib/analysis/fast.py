@@ -26,10 +26,12 @@ P_u = M_eff^-1 [K0 C0] is precomputed.
 
 One step costs (for n bodies, m inputs) about n (2 n + 2 m) multiply-adds (plus n^2 more for
 HHT) and gives displacement, velocity and acceleration together: about 440 multiply-adds for the
-seed paper's 13-DOF model. The compiled loops are written so that the innermost loop runs over
-independent outputs (axpy form), which the compiler vectorises without reassociating sums;
-numba's ``fastmath`` is off except for "contract" (fused multiply-add, which rounds once
-instead of twice), so results stay within rounding of the reference (tested to 1e-10).
+seed paper's 13-DOF model. The solve (:func:`wheelvib.analysis.step.solve`) adds over
+independent outputs (one lane per body, 16 lanes in four AVX2 registers), which the compiler
+vectorises without reassociating sums; numba's ``fastmath`` is off except for "contract"
+(fused multiply-add, which rounds once instead of twice), so results stay within rounding
+of the reference (tested to 1e-10). Why the step cost 0.29 us before, and what changed:
+:mod:`wheelvib.analysis.step`, "Why the step was slow".
 
 Notes
 -----

@@ -53,13 +53,33 @@ STEP_ALPHA     alpha                    HHT weight of t_n (0: plain Newmark)
 
 The precomputed maps
 --------------------
-Transposed and zero-padded to npad lanes (the body count rounded up to a multiple of 8), so
-that every inner loop is an update of independent lanes (one lane per body) that the
-compiler vectorises without reassociating sums: ``PuT`` (p, npad) rows of P_u, ``PsT``
-(2 n, npad) = [P_x^T; P_v^T] with P_x = M_eff^-1 K, P_v = M_eff^-1 C, ``PrT`` (n, npad) =
-P_r^T, P_r = M_eff^-1 M (HHT only); state vectors of length npad. The solve adds its terms
-in groups of four (one update of ``an`` per group instead of per term: those updates form a
-chain through memory that bounds the step's speed).
+Transposed and zero-padded to npad lanes (the body count rounded up to a multiple of
+:data:`BLOCK` = 16, :func:`padded_length`), so that the solve is an update of independent
+lanes (one lane per body): ``PuT`` (2 p, npad) rows of P_u, ``PsT`` (2 n, npad) =
+[P_x^T; P_v^T] with P_x = M_eff^-1 K, P_v = M_eff^-1 C, ``PrT`` (n, npad) = P_r^T,
+P_r = M_eff^-1 M, for HHT-alpha and (0, npad) for plain Newmark; state vectors of length
+npad. Per lane the solve adds the column pairs (P_x x~_j + P_v v~_j, the inputs likewise)
+in order into two sums, one of the even and one of the odd columns (two independent
+chains of additions, half as long as one), holding the 16 lanes of a block in four
+register tuples of four while it adds them.
+
+Why the step was slow (0.29 us for ~440 multiply-adds)
+------------------------------------------------------
+Measured on the 13-DOF model (``benchmarks/speed.py``, ``kernel.inspect_asm``,
+``inspect_llvm``): (1) every step called numba's NRT_incref/NRT_decref (atomic reference
+counts) several times: numba's IR inlining (``inline="always"``) binds each array argument
+of a helper to a new variable, and where a helper held an ``if`` (the HHT branch of the
+solve and of the finish, the force/base branch of the input terms, the output selection,
+and the ZeroDivisionError check numba puts on every float division) the decrement landed in
+another block than the increment, where numba's reference-count pruning cannot pair them.
+The helpers hold no ``if`` now (plain Newmark is HHT with alpha = 0: PrT without rows, a
+factor 1 + alpha = 1 and r_{n+1} = a_{n+1} exactly; a force input is U2 = 0) and the kernels
+use numpy's error model (x / 0 = inf, no exception branch), so no reference count is
+touched inside the loop. (2) The solve was not vectorised: with the SLP vectoriser off
+(numba's default) and every term added through memory (``an[i] -= ...``, arrays that LLVM
+must assume overlap) the loop vectoriser emitted runtime alias checks and scalar
+remainders for each of the six short lane loops of a step. The accumulators are register
+tuples now and every wheelvib kernel compiles with SLP on (:mod:`wheelvib.jit`).
 
 The configuration-lane helpers
 ------------------------------
@@ -68,12 +88,10 @@ The configuration-lane helpers
 that each multiply-add is one 4-wide AVX2 instruction over four independent configurations;
 the predictor, corrector and finish being elementwise, the batch runs :func:`predict`,
 :func:`correct` and :func:`finish` themselves over the flattened (n LANES) state. Every lane
-adds the same terms in the same groups and order as :func:`solve`, so each configuration is
-bit for bit its single-configuration step (tested). The solve keeps its accumulators in
-registers (tuples, not arrays: numba cannot tell LLVM that arrays do not overlap) for four
-rows at a time, so each x~_j, v~_j is loaded once per four rows. This is what the batch
-(:mod:`wheelvib.analysis.batch_time`) runs; it needs LLVM's SLP vectoriser, which numba
-leaves off by default and :func:`wheelvib.jit.call_slp_vectorized` turns on for that kernel.
+adds the same terms in the same order and the same two sums as :func:`solve`, so each
+configuration is bit for bit its single-configuration step (tested). The solve keeps its
+accumulators in registers (tuples, not arrays: numba cannot tell LLVM that arrays do not
+overlap) for four rows at a time, so each x~_j, v~_j is loaded once per four rows.
 
 Why a lane layout measured slower before (``benchmarks/layout.py``): (1) numba compiles with
 the SLP vectoriser off, and with a constant lane count the lane loops are unrolled, so only
@@ -227,15 +245,79 @@ def _lane1(PuT, PsT, PrT, U, U2, k, xt, vt, r, onep, alpha, i):  # pragma: no co
     the blocks of 16)."""
     n = PsT.shape[0] // 2
     p = U.shape[1]
-    s = 0.0
-    for j in range(p):
-        s = s + (PuT[j, i] * U[k, j] + PuT[p + j, i] * U2[k, j])
-    for j in range(n):
-        s = s - (PsT[j, i] * xt[j] + PsT[n + j, i] * vt[j])
-    s = s * onep
+    e = 0.0
+    o = 0.0
+    for h in range(p // 2):
+        j = 2 * h
+        e = e + (PuT[j, i] * U[k, j] + PuT[p + j, i] * U2[k, j])
+        o = o + (PuT[j + 1, i] * U[k, j + 1] + PuT[p + j + 1, i] * U2[k, j + 1])
+    for j in range(2 * (p // 2), p):
+        e = e + (PuT[j, i] * U[k, j] + PuT[p + j, i] * U2[k, j])
+    for h in range(n // 2):
+        j = 2 * h
+        e = e - (PsT[j, i] * xt[j] + PsT[n + j, i] * vt[j])
+        o = o - (PsT[j + 1, i] * xt[j + 1] + PsT[n + j + 1, i] * vt[j + 1])
+    for j in range(2 * (n // 2), n):
+        e = e - (PsT[j, i] * xt[j] + PsT[n + j, i] * vt[j])
+    s = (e + o) * onep
     for j in range(PrT.shape[0]):
         s = s - PrT[j, i] * (alpha * r[j])
     return s
+
+
+@njit_inline
+def _block16(PuT, PsT, U, U2, k, xt, vt, i):  # pragma: no cover - compiled
+    """Input and state terms of lanes i .. i + 15 (:func:`solve`): even columns into
+    e0 .. e3, odd columns into o0 .. o3 (two independent chains of additions, half as
+    long as one), a last odd column into the even sums; returns e + o, four lanes a tuple."""
+    n = PsT.shape[0] // 2
+    p = U.shape[1]
+    z = (0.0, 0.0, 0.0, 0.0)
+    e0, e1, e2, e3 = z, z, z, z
+    o0, o1, o2, o3 = z, z, z, z
+    for h in range(p // 2):
+        j = 2 * h
+        u = U[k, j]
+        w = U2[k, j]
+        e0 = _add4(e0, _pair4(PuT, p, j, i, u, w))
+        e1 = _add4(e1, _pair4(PuT, p, j, i + 4, u, w))
+        e2 = _add4(e2, _pair4(PuT, p, j, i + 8, u, w))
+        e3 = _add4(e3, _pair4(PuT, p, j, i + 12, u, w))
+        u = U[k, j + 1]
+        w = U2[k, j + 1]
+        o0 = _add4(o0, _pair4(PuT, p, j + 1, i, u, w))
+        o1 = _add4(o1, _pair4(PuT, p, j + 1, i + 4, u, w))
+        o2 = _add4(o2, _pair4(PuT, p, j + 1, i + 8, u, w))
+        o3 = _add4(o3, _pair4(PuT, p, j + 1, i + 12, u, w))
+    for j in range(2 * (p // 2), p):
+        u = U[k, j]
+        w = U2[k, j]
+        e0 = _add4(e0, _pair4(PuT, p, j, i, u, w))
+        e1 = _add4(e1, _pair4(PuT, p, j, i + 4, u, w))
+        e2 = _add4(e2, _pair4(PuT, p, j, i + 8, u, w))
+        e3 = _add4(e3, _pair4(PuT, p, j, i + 12, u, w))
+    for h in range(n // 2):
+        j = 2 * h
+        x = xt[j]
+        v = vt[j]
+        e0 = _sub4(e0, _pair4(PsT, n, j, i, x, v))
+        e1 = _sub4(e1, _pair4(PsT, n, j, i + 4, x, v))
+        e2 = _sub4(e2, _pair4(PsT, n, j, i + 8, x, v))
+        e3 = _sub4(e3, _pair4(PsT, n, j, i + 12, x, v))
+        x = xt[j + 1]
+        v = vt[j + 1]
+        o0 = _sub4(o0, _pair4(PsT, n, j + 1, i, x, v))
+        o1 = _sub4(o1, _pair4(PsT, n, j + 1, i + 4, x, v))
+        o2 = _sub4(o2, _pair4(PsT, n, j + 1, i + 8, x, v))
+        o3 = _sub4(o3, _pair4(PsT, n, j + 1, i + 12, x, v))
+    for j in range(2 * (n // 2), n):
+        x = xt[j]
+        v = vt[j]
+        e0 = _sub4(e0, _pair4(PsT, n, j, i, x, v))
+        e1 = _sub4(e1, _pair4(PsT, n, j, i + 4, x, v))
+        e2 = _sub4(e2, _pair4(PsT, n, j, i + 8, x, v))
+        e3 = _sub4(e3, _pair4(PsT, n, j, i + 12, x, v))
+    return _add4(e0, o0), _add4(e1, o1), _add4(e2, o2), _add4(e3, o3)
 
 
 @njit_inline
@@ -245,36 +327,21 @@ def solve(PuT, PsT, PrT, c, U, U2, k, xt, vt, r, an):  # pragma: no cover - comp
 
     Maps ``PuT`` (2 p, npad) = [P_y0^T; P_y0'^T] (input pairs U[k, j], U2[k, j]; a force
     input is passed as U2 = 0 with zero rows), ``PsT`` (2 n, npad), ``PrT`` (n, npad) for
-    HHT-alpha or (0, npad) for plain Newmark. Every lane of ``an`` is written. Per lane:
-    plus the input pairs P_y0[i, j] y0_j + P_y0'[i, j] y0'_j, j in order, minus the state
-    pairs P_x[i, j] x~_j + P_v[i, j] v~_j, j in order, times (1 + alpha) (exactly 1 for
-    plain Newmark), minus P_r[i, j] alpha r_j, j in order. The lanes of a block of
+    HHT-alpha or (0, npad) for plain Newmark. Every lane of ``an`` is written. Per lane,
+    two sums, one of the even and one of the odd columns j (in order; a last odd column
+    goes to the even sum): plus the input pairs P_y0[i, j] y0_j + P_y0'[i, j] y0'_j, then
+    minus the state pairs P_x[i, j] x~_j + P_v[i, j] v~_j; their sum times (1 + alpha)
+    (exactly 1 for plain Newmark), minus P_r[i, j] alpha r_j, j in order. The lanes of a
+    block of
     :data:`BLOCK` are held in four register tuples (never in memory) while the columns are
     added, which the SLP vectoriser packs into four AVX2 registers; lanes beyond the last
     whole block one by one (:func:`_lane1`, the same order)."""
     npad = an.shape[0]
-    n = PsT.shape[0] // 2
-    p = U.shape[1]
     onep = c[STEP_ONEP]
     alpha = c[STEP_ALPHA]
-    z = (0.0, 0.0, 0.0, 0.0)
     for blk in range(npad // BLOCK):
         i = blk * BLOCK
-        s0, s1, s2, s3 = z, z, z, z
-        for j in range(p):
-            u0 = U[k, j]
-            w0 = U2[k, j]
-            s0 = _add4(s0, _pair4(PuT, p, j, i, u0, w0))
-            s1 = _add4(s1, _pair4(PuT, p, j, i + 4, u0, w0))
-            s2 = _add4(s2, _pair4(PuT, p, j, i + 8, u0, w0))
-            s3 = _add4(s3, _pair4(PuT, p, j, i + 12, u0, w0))
-        for j in range(n):
-            x0 = xt[j]
-            v0 = vt[j]
-            s0 = _sub4(s0, _pair4(PsT, n, j, i, x0, v0))
-            s1 = _sub4(s1, _pair4(PsT, n, j, i + 4, x0, v0))
-            s2 = _sub4(s2, _pair4(PsT, n, j, i + 8, x0, v0))
-            s3 = _sub4(s3, _pair4(PsT, n, j, i + 12, x0, v0))
+        s0, s1, s2, s3 = _block16(PuT, PsT, U, U2, k, xt, vt, i)
         _store4(an, i, _hht4(PrT, r, alpha, i, _mul4(s0, onep)))
         _store4(an, i + 4, _hht4(PrT, r, alpha, i + 4, _mul4(s1, onep)))
         _store4(an, i + 8, _hht4(PrT, r, alpha, i + 8, _mul4(s2, onep)))
@@ -360,26 +427,51 @@ def _hht_lanes(PrT, r, onep, alpha, i, s):  # pragma: no cover - compiled
 
 @njit_inline
 def _rows4(PuT, PsT, U, U2, k, xt, vt, i):  # pragma: no cover - compiled
-    """Input and state terms of rows i .. i + 3, every lane, in the order of
-    :func:`solve`; one pass over the state serves the four rows (each x~_j, v~_j loaded
-    once per pass)."""
+    """Input and state terms of rows i .. i + 3, every lane, in the order and the two
+    (even, odd) sums of :func:`solve`; one pass over the state serves the four rows (each
+    x~_j, v~_j loaded once per pass)."""
     p = U.shape[1]
     n = PsT.shape[0] // 2
     z = (0.0, 0.0, 0.0, 0.0)
-    s0, s1, s2, s3 = z, z, z, z
-    for j in range(p):
-        uj = U[k, j]
-        wj = U2[k, j]
-        s0 = _add4(s0, _input_one(PuT, p, j, i, uj, wj))
-        s1 = _add4(s1, _input_one(PuT, p, j, i + 1, uj, wj))
-        s2 = _add4(s2, _input_one(PuT, p, j, i + 2, uj, wj))
-        s3 = _add4(s3, _input_one(PuT, p, j, i + 3, uj, wj))
-    for j in range(n):
-        s0 = _sub4(s0, _state_one(PsT, n, j, i, xt, vt))
-        s1 = _sub4(s1, _state_one(PsT, n, j, i + 1, xt, vt))
-        s2 = _sub4(s2, _state_one(PsT, n, j, i + 2, xt, vt))
-        s3 = _sub4(s3, _state_one(PsT, n, j, i + 3, xt, vt))
-    return s0, s1, s2, s3
+    e0, e1, e2, e3 = z, z, z, z
+    o0, o1, o2, o3 = z, z, z, z
+    for h in range(p // 2):
+        j = 2 * h
+        u = U[k, j]
+        w = U2[k, j]
+        e0 = _add4(e0, _input_one(PuT, p, j, i, u, w))
+        e1 = _add4(e1, _input_one(PuT, p, j, i + 1, u, w))
+        e2 = _add4(e2, _input_one(PuT, p, j, i + 2, u, w))
+        e3 = _add4(e3, _input_one(PuT, p, j, i + 3, u, w))
+        u = U[k, j + 1]
+        w = U2[k, j + 1]
+        o0 = _add4(o0, _input_one(PuT, p, j + 1, i, u, w))
+        o1 = _add4(o1, _input_one(PuT, p, j + 1, i + 1, u, w))
+        o2 = _add4(o2, _input_one(PuT, p, j + 1, i + 2, u, w))
+        o3 = _add4(o3, _input_one(PuT, p, j + 1, i + 3, u, w))
+    for j in range(2 * (p // 2), p):
+        u = U[k, j]
+        w = U2[k, j]
+        e0 = _add4(e0, _input_one(PuT, p, j, i, u, w))
+        e1 = _add4(e1, _input_one(PuT, p, j, i + 1, u, w))
+        e2 = _add4(e2, _input_one(PuT, p, j, i + 2, u, w))
+        e3 = _add4(e3, _input_one(PuT, p, j, i + 3, u, w))
+    for h in range(n // 2):
+        j = 2 * h
+        e0 = _sub4(e0, _state_one(PsT, n, j, i, xt, vt))
+        e1 = _sub4(e1, _state_one(PsT, n, j, i + 1, xt, vt))
+        e2 = _sub4(e2, _state_one(PsT, n, j, i + 2, xt, vt))
+        e3 = _sub4(e3, _state_one(PsT, n, j, i + 3, xt, vt))
+        o0 = _sub4(o0, _state_one(PsT, n, j + 1, i, xt, vt))
+        o1 = _sub4(o1, _state_one(PsT, n, j + 1, i + 1, xt, vt))
+        o2 = _sub4(o2, _state_one(PsT, n, j + 1, i + 2, xt, vt))
+        o3 = _sub4(o3, _state_one(PsT, n, j + 1, i + 3, xt, vt))
+    for j in range(2 * (n // 2), n):
+        e0 = _sub4(e0, _state_one(PsT, n, j, i, xt, vt))
+        e1 = _sub4(e1, _state_one(PsT, n, j, i + 1, xt, vt))
+        e2 = _sub4(e2, _state_one(PsT, n, j, i + 2, xt, vt))
+        e3 = _sub4(e3, _state_one(PsT, n, j, i + 3, xt, vt))
+    return _add4(e0, o0), _add4(e1, o1), _add4(e2, o2), _add4(e3, o3)
 
 
 @njit_inline
@@ -387,12 +479,21 @@ def _row1(PuT, PsT, U, U2, k, xt, vt, i):  # pragma: no cover - compiled
     """Input and state terms of row i alone, every lane (the rows after the fours)."""
     p = U.shape[1]
     n = PsT.shape[0] // 2
-    s0 = (0.0, 0.0, 0.0, 0.0)
-    for j in range(p):
-        s0 = _add4(s0, _input_one(PuT, p, j, i, U[k, j], U2[k, j]))
-    for j in range(n):
-        s0 = _sub4(s0, _state_one(PsT, n, j, i, xt, vt))
-    return s0
+    e = (0.0, 0.0, 0.0, 0.0)
+    o = e
+    for h in range(p // 2):
+        j = 2 * h
+        e = _add4(e, _input_one(PuT, p, j, i, U[k, j], U2[k, j]))
+        o = _add4(o, _input_one(PuT, p, j + 1, i, U[k, j + 1], U2[k, j + 1]))
+    for j in range(2 * (p // 2), p):
+        e = _add4(e, _input_one(PuT, p, j, i, U[k, j], U2[k, j]))
+    for h in range(n // 2):
+        j = 2 * h
+        e = _sub4(e, _state_one(PsT, n, j, i, xt, vt))
+        o = _sub4(o, _state_one(PsT, n, j + 1, i, xt, vt))
+    for j in range(2 * (n // 2), n):
+        e = _sub4(e, _state_one(PsT, n, j, i, xt, vt))
+    return _add4(e, o)
 
 
 @njit_inline
