@@ -58,10 +58,10 @@ Transposed and zero-padded to npad lanes (the body count rounded up to a multipl
 lanes (one lane per body): ``PuT`` (2 p, npad) rows of P_u, ``PsT`` (2 n, npad) =
 [P_x^T; P_v^T] with P_x = M_eff^-1 K, P_v = M_eff^-1 C, ``PrT`` (n, npad) = P_r^T,
 P_r = M_eff^-1 M, for HHT-alpha and (0, npad) for plain Newmark; state vectors of length
-npad. Per lane the solve adds the column pairs (P_x x~_j + P_v v~_j, the inputs likewise)
-in order into two sums, one of the even and one of the odd columns (two independent
-chains of additions, half as long as one), holding the 16 lanes of a block in four
-register tuples of four while it adds them.
+npad. Per lane the solve adds the column pairs (- P_x x~_j - P_v v~_j, two multiply-adds;
+the inputs likewise) in order into two sums, one of the even and one of the odd columns
+(two independent chains of multiply-adds, half as long as one), holding the 16 lanes of a
+block in four register tuples of four while it adds them.
 
 Why the step was slow (0.29 us for ~440 multiply-adds)
 ------------------------------------------------------
@@ -207,13 +207,25 @@ def _mul4(s, f):  # pragma: no cover - compiled
 
 
 @njit_inline
-def _pair4(P, o, j, i, u, w):  # pragma: no cover - compiled
-    """P[j, i:i+4] u + P[o + j, i:i+4] w: one column pair of :func:`solve`, four lanes."""
+def _addpair4(s, P, o, j, i, u, w):  # pragma: no cover - compiled
+    """(s + P[j, i:i+4] u) + P[o + j, i:i+4] w: one column pair of :func:`solve`, four
+    lanes, as two multiply-adds on the sum."""
     return (
-        P[j, i] * u + P[o + j, i] * w,
-        P[j, i + 1] * u + P[o + j, i + 1] * w,
-        P[j, i + 2] * u + P[o + j, i + 2] * w,
-        P[j, i + 3] * u + P[o + j, i + 3] * w,
+        (s[0] + P[j, i] * u) + P[o + j, i] * w,
+        (s[1] + P[j, i + 1] * u) + P[o + j, i + 1] * w,
+        (s[2] + P[j, i + 2] * u) + P[o + j, i + 2] * w,
+        (s[3] + P[j, i + 3] * u) + P[o + j, i + 3] * w,
+    )
+
+
+@njit_inline
+def _subpair4(s, P, o, j, i, x, v):  # pragma: no cover - compiled
+    """(s - P[j, i:i+4] x) - P[o + j, i:i+4] v (:func:`_addpair4`)."""
+    return (
+        (s[0] - P[j, i] * x) - P[o + j, i] * v,
+        (s[1] - P[j, i + 1] * x) - P[o + j, i + 1] * v,
+        (s[2] - P[j, i + 2] * x) - P[o + j, i + 2] * v,
+        (s[3] - P[j, i + 3] * x) - P[o + j, i + 3] * v,
     )
 
 
@@ -249,16 +261,16 @@ def _lane1(PuT, PsT, PrT, U, U2, k, xt, vt, r, onep, alpha, i):  # pragma: no co
     o = 0.0
     for h in range(p // 2):
         j = 2 * h
-        e = e + (PuT[j, i] * U[k, j] + PuT[p + j, i] * U2[k, j])
-        o = o + (PuT[j + 1, i] * U[k, j + 1] + PuT[p + j + 1, i] * U2[k, j + 1])
+        e = (e + PuT[j, i] * U[k, j]) + PuT[p + j, i] * U2[k, j]
+        o = (o + PuT[j + 1, i] * U[k, j + 1]) + PuT[p + j + 1, i] * U2[k, j + 1]
     for j in range(2 * (p // 2), p):
-        e = e + (PuT[j, i] * U[k, j] + PuT[p + j, i] * U2[k, j])
+        e = (e + PuT[j, i] * U[k, j]) + PuT[p + j, i] * U2[k, j]
     for h in range(n // 2):
         j = 2 * h
-        e = e - (PsT[j, i] * xt[j] + PsT[n + j, i] * vt[j])
-        o = o - (PsT[j + 1, i] * xt[j + 1] + PsT[n + j + 1, i] * vt[j + 1])
+        e = (e - PsT[j, i] * xt[j]) - PsT[n + j, i] * vt[j]
+        o = (o - PsT[j + 1, i] * xt[j + 1]) - PsT[n + j + 1, i] * vt[j + 1]
     for j in range(2 * (n // 2), n):
-        e = e - (PsT[j, i] * xt[j] + PsT[n + j, i] * vt[j])
+        e = (e - PsT[j, i] * xt[j]) - PsT[n + j, i] * vt[j]
     s = (e + o) * onep
     for j in range(PrT.shape[0]):
         s = s - PrT[j, i] * (alpha * r[j])
@@ -279,44 +291,44 @@ def _block16(PuT, PsT, U, U2, k, xt, vt, i):  # pragma: no cover - compiled
         j = 2 * h
         u = U[k, j]
         w = U2[k, j]
-        e0 = _add4(e0, _pair4(PuT, p, j, i, u, w))
-        e1 = _add4(e1, _pair4(PuT, p, j, i + 4, u, w))
-        e2 = _add4(e2, _pair4(PuT, p, j, i + 8, u, w))
-        e3 = _add4(e3, _pair4(PuT, p, j, i + 12, u, w))
+        e0 = _addpair4(e0, PuT, p, j, i, u, w)
+        e1 = _addpair4(e1, PuT, p, j, i + 4, u, w)
+        e2 = _addpair4(e2, PuT, p, j, i + 8, u, w)
+        e3 = _addpair4(e3, PuT, p, j, i + 12, u, w)
         u = U[k, j + 1]
         w = U2[k, j + 1]
-        o0 = _add4(o0, _pair4(PuT, p, j + 1, i, u, w))
-        o1 = _add4(o1, _pair4(PuT, p, j + 1, i + 4, u, w))
-        o2 = _add4(o2, _pair4(PuT, p, j + 1, i + 8, u, w))
-        o3 = _add4(o3, _pair4(PuT, p, j + 1, i + 12, u, w))
+        o0 = _addpair4(o0, PuT, p, j + 1, i, u, w)
+        o1 = _addpair4(o1, PuT, p, j + 1, i + 4, u, w)
+        o2 = _addpair4(o2, PuT, p, j + 1, i + 8, u, w)
+        o3 = _addpair4(o3, PuT, p, j + 1, i + 12, u, w)
     for j in range(2 * (p // 2), p):
         u = U[k, j]
         w = U2[k, j]
-        e0 = _add4(e0, _pair4(PuT, p, j, i, u, w))
-        e1 = _add4(e1, _pair4(PuT, p, j, i + 4, u, w))
-        e2 = _add4(e2, _pair4(PuT, p, j, i + 8, u, w))
-        e3 = _add4(e3, _pair4(PuT, p, j, i + 12, u, w))
+        e0 = _addpair4(e0, PuT, p, j, i, u, w)
+        e1 = _addpair4(e1, PuT, p, j, i + 4, u, w)
+        e2 = _addpair4(e2, PuT, p, j, i + 8, u, w)
+        e3 = _addpair4(e3, PuT, p, j, i + 12, u, w)
     for h in range(n // 2):
         j = 2 * h
         x = xt[j]
         v = vt[j]
-        e0 = _sub4(e0, _pair4(PsT, n, j, i, x, v))
-        e1 = _sub4(e1, _pair4(PsT, n, j, i + 4, x, v))
-        e2 = _sub4(e2, _pair4(PsT, n, j, i + 8, x, v))
-        e3 = _sub4(e3, _pair4(PsT, n, j, i + 12, x, v))
+        e0 = _subpair4(e0, PsT, n, j, i, x, v)
+        e1 = _subpair4(e1, PsT, n, j, i + 4, x, v)
+        e2 = _subpair4(e2, PsT, n, j, i + 8, x, v)
+        e3 = _subpair4(e3, PsT, n, j, i + 12, x, v)
         x = xt[j + 1]
         v = vt[j + 1]
-        o0 = _sub4(o0, _pair4(PsT, n, j + 1, i, x, v))
-        o1 = _sub4(o1, _pair4(PsT, n, j + 1, i + 4, x, v))
-        o2 = _sub4(o2, _pair4(PsT, n, j + 1, i + 8, x, v))
-        o3 = _sub4(o3, _pair4(PsT, n, j + 1, i + 12, x, v))
+        o0 = _subpair4(o0, PsT, n, j + 1, i, x, v)
+        o1 = _subpair4(o1, PsT, n, j + 1, i + 4, x, v)
+        o2 = _subpair4(o2, PsT, n, j + 1, i + 8, x, v)
+        o3 = _subpair4(o3, PsT, n, j + 1, i + 12, x, v)
     for j in range(2 * (n // 2), n):
         x = xt[j]
         v = vt[j]
-        e0 = _sub4(e0, _pair4(PsT, n, j, i, x, v))
-        e1 = _sub4(e1, _pair4(PsT, n, j, i + 4, x, v))
-        e2 = _sub4(e2, _pair4(PsT, n, j, i + 8, x, v))
-        e3 = _sub4(e3, _pair4(PsT, n, j, i + 12, x, v))
+        e0 = _subpair4(e0, PsT, n, j, i, x, v)
+        e1 = _subpair4(e1, PsT, n, j, i + 4, x, v)
+        e2 = _subpair4(e2, PsT, n, j, i + 8, x, v)
+        e3 = _subpair4(e3, PsT, n, j, i + 12, x, v)
     return _add4(e0, o0), _add4(e1, o1), _add4(e2, o2), _add4(e3, o3)
 
 
@@ -329,12 +341,12 @@ def solve(PuT, PsT, PrT, c, U, U2, k, xt, vt, r, an):  # pragma: no cover - comp
     input is passed as U2 = 0 with zero rows), ``PsT`` (2 n, npad), ``PrT`` (n, npad) for
     HHT-alpha or (0, npad) for plain Newmark. Every lane of ``an`` is written. Per lane,
     two sums, one of the even and one of the odd columns j (in order; a last odd column
-    goes to the even sum): plus the input pairs P_y0[i, j] y0_j + P_y0'[i, j] y0'_j, then
-    minus the state pairs P_x[i, j] x~_j + P_v[i, j] v~_j; their sum times (1 + alpha)
-    (exactly 1 for plain Newmark), minus P_r[i, j] alpha r_j, j in order. The lanes of a
-    block of
-    :data:`BLOCK` are held in four register tuples (never in memory) while the columns are
-    added, which the SLP vectoriser packs into four AVX2 registers; lanes beyond the last
+    goes to the even sum), each column pair added as two multiply-adds: s + P_y0[i, j] y0_j
+    + P_y0'[i, j] y0'_j for the inputs, then s - P_x[i, j] x~_j - P_v[i, j] v~_j for the
+    state; the two sums added, times (1 + alpha) (exactly 1 for plain Newmark), minus
+    P_r[i, j] alpha r_j, j in order. The lanes of a block of :data:`BLOCK` are held in
+    four register tuples (never in memory) while the columns are added, which the SLP
+    vectoriser packs into four AVX2 registers; lanes beyond the last
     whole block one by one (:func:`_lane1`, the same order)."""
     npad = an.shape[0]
     onep = c[STEP_ONEP]
@@ -382,24 +394,24 @@ LANES = 4
 
 
 @njit_inline
-def _state_one(P, n, j, i, xt, vt):  # pragma: no cover - compiled
-    """One state term of row i, every lane (the remainder of :func:`_state_terms`)."""
+def _substate_lanes(s, P, n, j, i, xt, vt):  # pragma: no cover - compiled
+    """State column pair j of row i, every lane, off the sums s (:func:`_subpair4`)."""
     return (
-        P[j, i, 0] * xt[j, 0] + P[n + j, i, 0] * vt[j, 0],
-        P[j, i, 1] * xt[j, 1] + P[n + j, i, 1] * vt[j, 1],
-        P[j, i, 2] * xt[j, 2] + P[n + j, i, 2] * vt[j, 2],
-        P[j, i, 3] * xt[j, 3] + P[n + j, i, 3] * vt[j, 3],
+        (s[0] - P[j, i, 0] * xt[j, 0]) - P[n + j, i, 0] * vt[j, 0],
+        (s[1] - P[j, i, 1] * xt[j, 1]) - P[n + j, i, 1] * vt[j, 1],
+        (s[2] - P[j, i, 2] * xt[j, 2]) - P[n + j, i, 2] * vt[j, 2],
+        (s[3] - P[j, i, 3] * xt[j, 3]) - P[n + j, i, 3] * vt[j, 3],
     )
 
 
 @njit_inline
-def _input_one(P, p, j, i, uj, wj):  # pragma: no cover - compiled
-    """One input term of row i, every lane (the remainder of :func:`_input_terms`)."""
+def _addin_lanes(s, P, p, j, i, uj, wj):  # pragma: no cover - compiled
+    """Input column pair j of row i, every lane, onto the sums s (:func:`_addpair4`)."""
     return (
-        P[j, i, 0] * uj + P[p + j, i, 0] * wj,
-        P[j, i, 1] * uj + P[p + j, i, 1] * wj,
-        P[j, i, 2] * uj + P[p + j, i, 2] * wj,
-        P[j, i, 3] * uj + P[p + j, i, 3] * wj,
+        (s[0] + P[j, i, 0] * uj) + P[p + j, i, 0] * wj,
+        (s[1] + P[j, i, 1] * uj) + P[p + j, i, 1] * wj,
+        (s[2] + P[j, i, 2] * uj) + P[p + j, i, 2] * wj,
+        (s[3] + P[j, i, 3] * uj) + P[p + j, i, 3] * wj,
     )
 
 
@@ -439,38 +451,38 @@ def _rows4(PuT, PsT, U, U2, k, xt, vt, i):  # pragma: no cover - compiled
         j = 2 * h
         u = U[k, j]
         w = U2[k, j]
-        e0 = _add4(e0, _input_one(PuT, p, j, i, u, w))
-        e1 = _add4(e1, _input_one(PuT, p, j, i + 1, u, w))
-        e2 = _add4(e2, _input_one(PuT, p, j, i + 2, u, w))
-        e3 = _add4(e3, _input_one(PuT, p, j, i + 3, u, w))
+        e0 = _addin_lanes(e0, PuT, p, j, i, u, w)
+        e1 = _addin_lanes(e1, PuT, p, j, i + 1, u, w)
+        e2 = _addin_lanes(e2, PuT, p, j, i + 2, u, w)
+        e3 = _addin_lanes(e3, PuT, p, j, i + 3, u, w)
         u = U[k, j + 1]
         w = U2[k, j + 1]
-        o0 = _add4(o0, _input_one(PuT, p, j + 1, i, u, w))
-        o1 = _add4(o1, _input_one(PuT, p, j + 1, i + 1, u, w))
-        o2 = _add4(o2, _input_one(PuT, p, j + 1, i + 2, u, w))
-        o3 = _add4(o3, _input_one(PuT, p, j + 1, i + 3, u, w))
+        o0 = _addin_lanes(o0, PuT, p, j + 1, i, u, w)
+        o1 = _addin_lanes(o1, PuT, p, j + 1, i + 1, u, w)
+        o2 = _addin_lanes(o2, PuT, p, j + 1, i + 2, u, w)
+        o3 = _addin_lanes(o3, PuT, p, j + 1, i + 3, u, w)
     for j in range(2 * (p // 2), p):
         u = U[k, j]
         w = U2[k, j]
-        e0 = _add4(e0, _input_one(PuT, p, j, i, u, w))
-        e1 = _add4(e1, _input_one(PuT, p, j, i + 1, u, w))
-        e2 = _add4(e2, _input_one(PuT, p, j, i + 2, u, w))
-        e3 = _add4(e3, _input_one(PuT, p, j, i + 3, u, w))
+        e0 = _addin_lanes(e0, PuT, p, j, i, u, w)
+        e1 = _addin_lanes(e1, PuT, p, j, i + 1, u, w)
+        e2 = _addin_lanes(e2, PuT, p, j, i + 2, u, w)
+        e3 = _addin_lanes(e3, PuT, p, j, i + 3, u, w)
     for h in range(n // 2):
         j = 2 * h
-        e0 = _sub4(e0, _state_one(PsT, n, j, i, xt, vt))
-        e1 = _sub4(e1, _state_one(PsT, n, j, i + 1, xt, vt))
-        e2 = _sub4(e2, _state_one(PsT, n, j, i + 2, xt, vt))
-        e3 = _sub4(e3, _state_one(PsT, n, j, i + 3, xt, vt))
-        o0 = _sub4(o0, _state_one(PsT, n, j + 1, i, xt, vt))
-        o1 = _sub4(o1, _state_one(PsT, n, j + 1, i + 1, xt, vt))
-        o2 = _sub4(o2, _state_one(PsT, n, j + 1, i + 2, xt, vt))
-        o3 = _sub4(o3, _state_one(PsT, n, j + 1, i + 3, xt, vt))
+        e0 = _substate_lanes(e0, PsT, n, j, i, xt, vt)
+        e1 = _substate_lanes(e1, PsT, n, j, i + 1, xt, vt)
+        e2 = _substate_lanes(e2, PsT, n, j, i + 2, xt, vt)
+        e3 = _substate_lanes(e3, PsT, n, j, i + 3, xt, vt)
+        o0 = _substate_lanes(o0, PsT, n, j + 1, i, xt, vt)
+        o1 = _substate_lanes(o1, PsT, n, j + 1, i + 1, xt, vt)
+        o2 = _substate_lanes(o2, PsT, n, j + 1, i + 2, xt, vt)
+        o3 = _substate_lanes(o3, PsT, n, j + 1, i + 3, xt, vt)
     for j in range(2 * (n // 2), n):
-        e0 = _sub4(e0, _state_one(PsT, n, j, i, xt, vt))
-        e1 = _sub4(e1, _state_one(PsT, n, j, i + 1, xt, vt))
-        e2 = _sub4(e2, _state_one(PsT, n, j, i + 2, xt, vt))
-        e3 = _sub4(e3, _state_one(PsT, n, j, i + 3, xt, vt))
+        e0 = _substate_lanes(e0, PsT, n, j, i, xt, vt)
+        e1 = _substate_lanes(e1, PsT, n, j, i + 1, xt, vt)
+        e2 = _substate_lanes(e2, PsT, n, j, i + 2, xt, vt)
+        e3 = _substate_lanes(e3, PsT, n, j, i + 3, xt, vt)
     return _add4(e0, o0), _add4(e1, o1), _add4(e2, o2), _add4(e3, o3)
 
 
@@ -483,16 +495,16 @@ def _row1(PuT, PsT, U, U2, k, xt, vt, i):  # pragma: no cover - compiled
     o = e
     for h in range(p // 2):
         j = 2 * h
-        e = _add4(e, _input_one(PuT, p, j, i, U[k, j], U2[k, j]))
-        o = _add4(o, _input_one(PuT, p, j + 1, i, U[k, j + 1], U2[k, j + 1]))
+        e = _addin_lanes(e, PuT, p, j, i, U[k, j], U2[k, j])
+        o = _addin_lanes(o, PuT, p, j + 1, i, U[k, j + 1], U2[k, j + 1])
     for j in range(2 * (p // 2), p):
-        e = _add4(e, _input_one(PuT, p, j, i, U[k, j], U2[k, j]))
+        e = _addin_lanes(e, PuT, p, j, i, U[k, j], U2[k, j])
     for h in range(n // 2):
         j = 2 * h
-        e = _sub4(e, _state_one(PsT, n, j, i, xt, vt))
-        o = _sub4(o, _state_one(PsT, n, j + 1, i, xt, vt))
+        e = _substate_lanes(e, PsT, n, j, i, xt, vt)
+        o = _substate_lanes(o, PsT, n, j + 1, i, xt, vt)
     for j in range(2 * (n // 2), n):
-        e = _sub4(e, _state_one(PsT, n, j, i, xt, vt))
+        e = _substate_lanes(e, PsT, n, j, i, xt, vt)
     return _add4(e, o)
 
 
