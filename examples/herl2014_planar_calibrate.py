@@ -47,7 +47,7 @@ PARAMETERS = (
     "front_right.wheel_radius_m+front_left.wheel_radius_m=0.038:0.102",  # 3-8 in casters
     "unevenness.gd_n0_m3=1e-8:1e-3",  # residual unevenness of every surface
     "k9f_right.stiffness_n_per_m+k9f_left.stiffness_n_per_m=1e4:2e6",  # caster forks/stems
-    "footplate_mount.stiffness_n_per_m=2e4:2e6",  # front riggings and hangers
+    "footplate_mount.stiffness_n_per_m=5e3:2e6",  # both hangers + footplates (docs/planar.md)
     "frame.pitch_inertia_kg_m2=0.3:10",  # what pitches with the chair (docs/planar.md)
 )
 
