@@ -226,3 +226,18 @@ def test_lippage_point_interpreted_equals_compiled():
         c, s = EdgeProfile.joints(*args[:4], args[4])(x, R)
         np.testing.assert_allclose(c, ref[:, 0], rtol=0, atol=1e-15)
         np.testing.assert_allclose(s, ref[:, 1], rtol=0, atol=1e-12)
+
+
+def test_only_vertical_faces_are_refused_as_higher_than_the_wheel():
+    """A square-edged threshold as high as the smallest wheel radius cannot be rolled up
+    (its face strikes above the axle) and is refused naming the event; the same height
+    beveled 1:2 (trapezoid) or rounded is ridden up its slope."""
+    model = read_model("paper13")
+    r_min = min(w.wheel_radius_m for w in model.inputs if w.wheel_radius_m is not None)
+    h = 1.05 * r_min
+    with pytest.raises(ParameterError, match="threshold: height"):
+        event_inputs(model, [threshold(h, 0.5, "rectangle")], 1.0, 1.0, 1e-3)
+    for shape in ("trapezoid", "halfsine"):
+        inputs = event_inputs(model, [threshold(h, 0.5, shape)], 1.0, 1.0, 1e-3)
+        assert np.all(np.isfinite(inputs.displacement_m))
+        assert inputs.displacement_m.max() == pytest.approx(h, rel=1e-6)

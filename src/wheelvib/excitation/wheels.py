@@ -768,8 +768,10 @@ def _check_events(model: Model, events: Sequence[RoadEvent]):
     if radii:
         r_min = min(radii)
         for ev in events:
-            steep = ev.kind in ("curb", "threshold") or (
-                ev.kind == "bump" and ev.shape == "rectangle"
+            # a vertical face: a curb, a square-edged threshold or bump (a beveled, i.e.
+            # trapezoid, or rounded threshold is ridden up its slope, whatever its height)
+            steep = ev.kind == "curb" or (
+                ev.kind in ("bump", "threshold") and ev.shape == "rectangle"
             )
             if steep and ev.height_m >= r_min:
                 raise ParameterError(
