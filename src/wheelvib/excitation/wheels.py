@@ -74,7 +74,19 @@ class WheelLayout:
 
 
 def wheel_layout(model: Model) -> WheelLayout:
-    """The :class:`WheelLayout` of a model (geometry defaults: wheelbase 0, track 0.56 m)."""
+    """The :class:`WheelLayout` of a model (geometry defaults: wheelbase 0, track 0.56 m).
+
+    Parameters
+    ----------
+    model : Model
+        The wheelchair model; its inputs (the wheels: axle, side, radius) and geometry
+        (wheelbase, track) place each wheel on the road.
+
+    Returns
+    -------
+    WheelLayout
+        Input names, each wheel's lag behind the front axle [m], track index and radius [m].
+    """
     g = model.geometry
     L = 0.0 if g is None else float(g.wheelbase_m)
     B = 0.56 if g is None else float(g.track_width_m)
@@ -98,6 +110,13 @@ def delay_time_step(
 
     Parameters
     ----------
+    model : Model
+        The wheelchair model; its inputs (the wheels: axle, side, radius) and geometry
+        (wheelbase, track) place each wheel on the road.
+    speed_m_s : float
+        Forward speed [m/s], > 0.
+    dt_s : float
+        The requested time step [s]; the one returned is at most this.
     layout : WheelLayout, optional
         The model's :func:`wheel_layout`, if the caller holds it (not derived again).
     """
@@ -285,6 +304,21 @@ def iter_random_road_inputs(
 
     Parameters
     ----------
+    model : Model
+        The wheelchair model; its inputs (the wheels: axle, side, radius) and geometry
+        (wheelbase, track) place each wheel on the road.
+    profile : RandomProfile
+        The random profile (:func:`iso8608_profile_for`, or
+        :class:`wheelvib.excitation.roads.RandomProfile`), each wheel's track sampled from it.
+    speed_m_s : float
+        Forward speed [m/s], > 0.
+    duration_s : float
+        Length of the ride [s] (time of the first sample 0).
+    dt_s : float
+        Time step of the inputs [s].
+    chunk_samples : int
+        Time samples per yielded :class:`WheelInputs` (default 16,384; the last chunk may be
+        shorter).
     layout : WheelLayout, optional
         The model's :func:`wheel_layout`, if the caller holds it (not derived again).
     """
@@ -408,6 +442,28 @@ def iso8608_inputs(
 
     Parameters
     ----------
+    model : Model
+        The wheelchair model; its inputs (the wheels: axle, side, radius) and geometry
+        (wheelbase, track) place each wheel on the road.
+    road_class : str or None
+        ISO 8608:2016 class letter "A"-"H" (Table 1, geometric mean Gd(n0)); ignored when
+        ``gd_n0_m3`` is given.
+    speed_m_s : float
+        Forward speed [m/s], > 0.
+    duration_s : float
+        Length of the ride [s] (time of the first sample 0).
+    dt_s : float
+        Time step of the inputs [s].
+    seed : int, optional
+        Seed of the random phases (None: fresh randomness).
+    gd_n0_m3 : float, optional
+        Displacement PSD at n0 = 0.1 cycles/m [m^3] (ISO 8608:2016, 5.3), instead of a class.
+    waviness : float
+        Exponent w of Gd(n) = Gd(n0) (n / n0)^-w (default 2, ISO 8608:2016, 5.3).
+    band_hz : (float, float)
+        Temporal band [Hz] the profile covers at this speed (default 0.5-80 Hz, ISO 2631-1).
+    coherence : {"isotropic", "identical", "independent"}
+        How the left and right tracks are related (:mod:`wheelvib.excitation.roads`).
     layout : WheelLayout, optional
         The model's :func:`wheel_layout`, if the caller holds it (not derived again).
 
@@ -749,6 +805,27 @@ def iter_spatial_inputs(
 
     Parameters
     ----------
+    model : Model
+        The wheelchair model; its inputs (the wheels: axle, side, radius) and geometry
+        (wheelbase, track) place each wheel on the road.
+    heights : callable
+        As for :func:`spatial_inputs`: ``heights(x) -> (h_right, h_left, dh_right,
+        dh_left)`` at road coordinates x [m], local (evaluated block by block here).
+    speed_m_s : float
+        Forward speed [m/s], > 0.
+    duration_s : float
+        Length of the ride [s] (time of the first sample 0).
+    dt_s : float
+        Time step of the inputs [s].
+    smooth : bool
+        Whether point contact (a wheel without radius) is allowed.
+    description : str
+        What the road is, carried into :attr:`WheelInputs.description`.
+    dx_max_m : float
+        Largest spatial grid step [m] of the enveloping (default 0.5 mm; also <= R_min / 50).
+    chunk_samples : int
+        Time samples per yielded :class:`WheelInputs` (default 16,384; the last chunk may be
+        shorter).
     layout : WheelLayout, optional
         As for :func:`spatial_inputs`.
     """
@@ -831,6 +908,17 @@ def event_inputs(
 
     Parameters
     ----------
+    model : Model
+        The wheelchair model; its inputs (the wheels: axle, side, radius) and geometry
+        (wheelbase, track) place each wheel on the road.
+    events : sequence of RoadEvent
+        The events (:mod:`wheelvib.excitation.events`), superposed, the same on both tracks.
+    speed_m_s : float
+        Forward speed [m/s], > 0.
+    duration_s : float
+        Length of the ride [s] (time of the first sample 0).
+    dt_s : float
+        Time step of the inputs [s].
     layout : WheelLayout, optional
         The model's :func:`wheel_layout`, if the caller holds it (not derived again).
     impulse_consistent : bool
@@ -869,6 +957,20 @@ def iter_event_inputs(
 
     Parameters
     ----------
+    model : Model
+        The wheelchair model; its inputs (the wheels: axle, side, radius) and geometry
+        (wheelbase, track) place each wheel on the road.
+    events : sequence of RoadEvent
+        The events (:mod:`wheelvib.excitation.events`), superposed, the same on both tracks.
+    speed_m_s : float
+        Forward speed [m/s], > 0.
+    duration_s : float
+        Length of the ride [s] (time of the first sample 0).
+    dt_s : float
+        Time step of the inputs [s].
+    chunk_samples : int
+        Time samples per yielded :class:`WheelInputs` (default 16,384; the last chunk may be
+        shorter).
     layout : WheelLayout, optional
         As for :func:`event_inputs`.
     impulse_consistent : bool
@@ -946,6 +1048,17 @@ def measured_inputs(
 
     Parameters
     ----------
+    model : Model
+        The wheelchair model; its inputs (the wheels: axle, side, radius) and geometry
+        (wheelbase, track) place each wheel on the road.
+    profile : MeasuredProfile
+        A measured height profile (:func:`wheelvib.io.read_profile`).
+    speed_m_s : float
+        Forward speed [m/s], > 0.
+    duration_s : float or None
+        Length of the ride [s]; None: until the front wheels reach the profile's end.
+    dt_s : float
+        Time step of the inputs [s].
     layout : WheelLayout, optional
         The model's :func:`wheel_layout`, if the caller holds it (not derived again).
     """
@@ -971,6 +1084,20 @@ def iter_measured_inputs(
 
     Parameters
     ----------
+    model : Model
+        The wheelchair model; its inputs (the wheels: axle, side, radius) and geometry
+        (wheelbase, track) place each wheel on the road.
+    profile : MeasuredProfile
+        A measured height profile (:func:`wheelvib.io.read_profile`).
+    speed_m_s : float
+        Forward speed [m/s], > 0.
+    duration_s : float or None
+        Length of the ride [s]; None: until the front wheels reach the profile's end.
+    dt_s : float
+        Time step of the inputs [s].
+    chunk_samples : int
+        Time samples per yielded :class:`WheelInputs` (default 16,384; the last chunk may be
+        shorter).
     layout : WheelLayout, optional
         As for :func:`measured_inputs`.
     """
