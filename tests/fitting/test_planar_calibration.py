@@ -75,3 +75,28 @@ def test_rear_tyre_is_a_tyre_now():
     model = read_model("manual_planar_herl2014")
     load = static_equilibrium(model).static_load["rear_right"]["newtons"]
     assert load / model.get_parameter("k12.stiffness_n_per_m") < 0.010
+
+
+def test_the_three_statements_of_the_bounds_agree():
+    """The bounds the preset was fitted with are stated three times: the example's
+    PARAMETERS (what its leave-one-surface-out refits use), the docs' command and the
+    preset's header. They agree, and every calibrated value of the preset lies within them
+    (the footplate mount's lower bound, 5e3 N/m, from the hangers' bending: docs/planar.md)."""
+    import re
+    import runpy
+
+    root = RIDES.parents[2]
+    params = runpy.run_path(str(root / "examples" / "herl2014_planar_calibrate.py"))["PARAMETERS"]
+    docs = (root / "docs" / "planar.md").read_text(encoding="utf-8")
+    section = docs[docs.index("## Calibrated on the three HERL sensors") :]
+    header = root / "src" / "wheelvib" / "model" / "presets" / "manual_planar_herl2014.toml"
+    header = header.read_text(encoding="utf-8").split("[model]")[0]
+    pattern = r"--param (\S+=\S+)"
+    in_docs = re.findall(pattern, section[: section.index("```", section.index("```") + 3)])
+    assert list(params) == in_docs == re.findall(pattern, header)
+    model = read_model("manual_planar_herl2014")
+    for spec in params:
+        names, bounds = spec.split("=")
+        lo, hi = (float(b) for b in bounds.split(":"))
+        for name in names.split("+"):
+            assert lo * (1 - 1e-9) <= model.get_parameter(name) <= hi * (1 + 1e-9), name
