@@ -5,9 +5,11 @@ Every element (a tyre's ground link, the cushion stop) has the affine value
     w_e = s_e [k_e (o_e + Delta_e) + c_e Delta_e'],    Delta_e = (x_lower or y0_p) - x_upper,
 
 and, where its law is applied (``corrected``: a unilateral tyre, a stop), the correction
-max(0, w_e) along u_e = e_upper - e_lower (docs/contact.md). :func:`law_value`,
-:func:`engaged`, :func:`flagged`, :func:`element_force` and :func:`total_compression` are
-that law; :func:`element_values`, :func:`resolve` (the active-set solution of the step's
+max(0, w_e) along u_e = e_upper - e_lower (docs/contact.md). :func:`law_w`,
+:func:`engaged_w`, :func:`flagged_w` and :func:`force_w` are that law on scalars (what the
+compiled loops call), :func:`law_value`, :func:`engaged`, :func:`flagged`,
+:func:`element_force` and :func:`total_compression` the same for element e of the packed
+arrays; :func:`element_values`, :func:`resolve` (the active-set solution of the step's
 linear complementarity problem) and :func:`record_sample` (the statistics) are built on
 them and are called by the compiled step loops of :mod:`wheelvib.analysis.contact`
 (histories) and :mod:`wheelvib.analysis.fused` (fused metrics), between the corrector of
@@ -41,8 +43,12 @@ __all__ = [
     "element_force",
     "element_values",
     "engaged",
+    "engaged_w",
     "flagged",
+    "flagged_w",
+    "force_w",
     "law_value",
+    "law_w",
     "record_sample",
     "resolve",
     "total_compression",
@@ -57,9 +63,49 @@ _NEWTON_PASSES = 6
 
 
 # ----------------------------------------------------------------------------- the law
+# The law on scalars: these are what the per-element loops call. A helper that takes
+# arrays and is inlined into a loop body leaves numba's reference counting of those arrays
+# (calls to NRT_incref / NRT_decref, atomic operations) in every pass of the loop, which
+# cost more than the law itself (issue 24: 0.45 of the contact ride's 0.75 us per step);
+# on scalars nothing is counted. The array forms below are the same law for one element.
+@njit_inline
+def law_w(sign, stiffness, damping, offset, d, dd):  # pragma: no cover - compiled
+    """w_e = s_e [k_e (o_e + Delta_e) + c_e Delta_e'] (module docstring) from the element's
+    numbers and its relative displacement ``d`` and velocity ``dd``."""
+    return sign * (stiffness * (offset + d) + damping * dd)
+
+
+@njit_inline
+def engaged_w(corrected, we):  # pragma: no cover - compiled
+    """The unilateral condition: the element's law is applied (``corrected`` != 0) and its
+    correction max(0, w_e) is not zero (an airborne tyre, an engaged stop)."""
+    return corrected != 0.0 and we > 0.0
+
+
+@njit_inline
+def flagged_w(corrected, we, act):  # pragma: no cover - compiled
+    """The sample counts for the element's statistics: its correction active (``act``) for
+    a corrected element, tension (w_e > 0) for a monitored tyre."""
+    if corrected != 0.0:
+        return act != 0
+    return we > 0.0
+
+
+@njit_inline
+def force_w(sign, corrected, we):  # pragma: no cover - compiled
+    """Element force [N] from w_e: a tyre's force (max(0, -w) under the unilateral law,
+    the linear -w when monitored), a stop's max(0, w)."""
+    if sign < 0.0:  # ground link
+        if corrected != 0.0:
+            return -we if -we > 0.0 else 0.0
+        return -we
+    return we if we > 0.0 else 0.0
+
+
 @njit_inline
 def law_value(x, v, U, U2, k, el_int, el_num, e):  # pragma: no cover - compiled
-    """w_e at state (x, v) and input sample k (module docstring)."""
+    """w_e at state (x, v) and input sample k (module docstring): :func:`law_w` of
+    element e."""
     i = el_int[e, EL_UPPER]
     j = el_int[e, EL_LOWER]
     if j >= 0:
@@ -69,36 +115,28 @@ def law_value(x, v, U, U2, k, el_int, el_num, e):  # pragma: no cover - compiled
         p = el_int[e, EL_INPUT]
         d = U[k, p] - x[i]
         dd = U2[k, p] - v[i]
-    return el_num[e, EL_SIGN] * (
-        el_num[e, EL_STIFFNESS] * (el_num[e, EL_OFFSET] + d) + el_num[e, EL_DAMPING] * dd
-    )
+    return law_w(
+        el_num[e, EL_SIGN], el_num[e, EL_STIFFNESS], el_num[e, EL_DAMPING],
+        el_num[e, EL_OFFSET], d, dd,
+    )  # fmt: skip
 
 
 @njit_inline
 def engaged(el_num, e, we):  # pragma: no cover - compiled
-    """The unilateral condition: element e's law is applied and its correction
-    max(0, w_e) is not zero (an airborne tyre, an engaged stop)."""
-    return el_num[e, EL_CORRECTED] != 0.0 and we > 0.0
+    """:func:`engaged_w` of element e."""
+    return engaged_w(el_num[e, EL_CORRECTED], we)
 
 
 @njit_inline
 def flagged(el_num, e, we, act):  # pragma: no cover - compiled
-    """The sample counts for element e's statistics: its correction active (``act``) for a
-    corrected element, tension (w_e > 0) for a monitored tyre."""
-    if el_num[e, EL_CORRECTED] != 0.0:
-        return act != 0
-    return we > 0.0
+    """:func:`flagged_w` of element e."""
+    return flagged_w(el_num[e, EL_CORRECTED], we, act)
 
 
 @njit_inline
 def element_force(el_num, e, we):  # pragma: no cover - compiled
-    """Element force [N] from w_e: a tyre's force (max(0, -w) under the unilateral law,
-    the linear -w when monitored), a stop's max(0, w)."""
-    if el_num[e, EL_SIGN] < 0.0:  # ground link
-        if el_num[e, EL_CORRECTED] != 0.0:
-            return -we if -we > 0.0 else 0.0
-        return -we
-    return we if we > 0.0 else 0.0
+    """:func:`force_w` of element e."""
+    return force_w(el_num[e, EL_SIGN], el_num[e, EL_CORRECTED], we)
 
 
 @njit_inline
@@ -113,12 +151,25 @@ def total_compression(x, U, k, el_int, el_num, e):  # pragma: no cover - compile
 # ----------------------------------------------------------------------------- per step
 def element_values(x, v, U, U2, k, el_int, el_num, w):  # pragma: no cover - compiled
     """w_e of every element at state (x, v), inputs U[k], U2[k]; True when a corrected
-    element has w_e > 0 (the step needs a correction)."""
+    element has w_e > 0 (the step needs a correction). The element's ends are read here
+    and the scalar law called (the note above :func:`law_w`)."""
     need = False
     for e in range(el_int.shape[0]):
-        we = law_value(x, v, U, U2, k, el_int, el_num, e)
+        i = el_int[e, EL_UPPER]
+        j = el_int[e, EL_LOWER]
+        if j >= 0:
+            d = x[j] - x[i]
+            dd = v[j] - v[i]
+        else:
+            p = el_int[e, EL_INPUT]
+            d = U[k, p] - x[i]
+            dd = U2[k, p] - v[i]
+        we = law_w(
+            el_num[e, EL_SIGN], el_num[e, EL_STIFFNESS], el_num[e, EL_DAMPING],
+            el_num[e, EL_OFFSET], d, dd,
+        )  # fmt: skip
         w[e] = we
-        if engaged(el_num, e, we):
+        if engaged_w(el_num[e, EL_CORRECTED], we):
             need = True
     return need
 
@@ -198,7 +249,7 @@ def resolve(
     for e in range(ne):
         work_f[e] = w[e]
         work_f[og + e] = 0.0
-        if engaged(el_num, e, w[e]):
+        if engaged_w(el_num[e, EL_CORRECTED], w[e]):
             active[e] = 1
             work_i[m] = e
             m += 1
@@ -255,7 +306,7 @@ def resolve(
         if active[e] != 0:
             if work_f[og + e] < 0.0:
                 consistent = False
-        elif engaged(el_num, e, s):
+        elif engaged_w(el_num[e, EL_CORRECTED], s):
             consistent = False
     settled = True
     if not consistent:
@@ -269,7 +320,7 @@ def resolve(
                     if work_f[og + e] < 0.0:
                         active[e] = 0
                         changed = True
-                elif engaged(el_num, e, w[e]):
+                elif engaged_w(el_num[e, EL_CORRECTED], w[e]):
                     active[e] = 1
                     changed = True
                 if changed and not block:
@@ -324,22 +375,24 @@ def record_sample(k, first, x, U, active, w, el_int, el_num, stats, prev, Fe):  
     """
     for e in range(el_num.shape[0]):
         we = w[e]
-        flag = flagged(el_num, e, we, active[e])
-        if flag:
+        if flagged_w(el_num[e, EL_CORRECTED], we, active[e]):
             stats[e, 0] += 1.0
             if prev[e] == 0 and not first:
                 stats[e, 1] += 1.0
             prev[e] = 1
         else:
             prev[e] = 0
-        ce = total_compression(x, U, k, el_int, el_num, e)
+        i = el_int[e, EL_UPPER]
+        j = el_int[e, EL_LOWER]
+        lower = x[j] if j >= 0 else U[k, el_int[e, EL_INPUT]]
+        ce = el_num[e, EL_STATIC] + (lower - x[i])  # the total compression
         stats[e, 2] = max(stats[e, 2], we)
         stats[e, 3] = min(stats[e, 3], we)
         stats[e, 4] = max(stats[e, 4], ce)
         stats[e, 5] = min(stats[e, 5], ce)
     if Fe.shape[0] > 0:
         for e in range(el_num.shape[0]):
-            Fe[k, e] = element_force(el_num, e, w[e])
+            Fe[k, e] = force_w(el_num[e, EL_SIGN], el_num[e, EL_CORRECTED], w[e])
 
 
 def contact_step(
