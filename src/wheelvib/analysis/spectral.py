@@ -12,6 +12,7 @@ import numpy as np
 import scipy.fft
 
 from wheelvib.errors import InputDataError, ParameterError
+from wheelvib.jit import NUMBA_AVAILABLE, njit_exact
 
 
 def _signal():
@@ -139,6 +140,40 @@ def welch_psd(signal, dt_s: float, band_hz=(0.5, 80.0), max_segment: int = 8192)
     return f[sel], p[sel]
 
 
+@njit_exact
+def _welch_rows(buf, k, nper, win, out):  # pragma: no cover - compiled
+    """out[c, i] = win[i] (buf[k + i, c] - m_c): segment buf[k:k + nper] of a (time,
+    channel) record, mean removed and Hann-windowed, one row per channel (the layout the
+    transform runs fastest on). m_c is summed in time order and divided by nper, the
+    operations of ``np.mean(segment, axis=0)`` (numpy's reduction along the first axis),
+    so the rows are bit for bit those of :func:`scipy.signal.welch`'s detrend and window."""
+    nc = buf.shape[1]
+    m = np.empty(nc)
+    for c in range(nc):
+        m[c] = buf[k, c]
+    for i in range(1, nper):
+        for c in range(nc):
+            m[c] += buf[k + i, c]
+    for c in range(nc):
+        m[c] = m[c] / nper
+    for i in range(nper):
+        wi = win[i]
+        for c in range(nc):
+            out[c, i] = wi * (buf[k + i, c] - m[c])
+
+
+@njit_exact
+def _welch_add(X, scale, total):  # pragma: no cover - compiled
+    """total[c, f] += (Re X^2 + Im X^2) scale[f]: one segment's one-sided density
+    periodogram added to the sum, rounded as numpy's ``p = X.real * X.real; p += X.imag *
+    X.imag; p *= scale`` (IEEE arithmetic, no contraction)."""
+    for c in range(X.shape[0]):
+        for f in range(X.shape[1]):
+            xr = X[c, f].real
+            xi = X[c, f].imag
+            total[c, f] += (xr * xr + xi * xi) * scale[f]
+
+
 class StreamingWelch:
     """:func:`welch_psd` of a record that arrives in consecutive pieces, in bounded memory.
 
@@ -167,55 +202,72 @@ class StreamingWelch:
         self.band_hz = band_hz
         self.nper = int(min(self.n_total, max_segment))
         self.step = self.nper - self.nper // 2  # scipy's default noverlap = nper // 2
-        self._buffer: np.ndarray | None = None
+        self._buffer: np.ndarray | None = None  # samples not yet in a finished segment
         self._buffer_start = 0  # record index of the buffer's first sample
         self._next = 0  # record index where the next segment starts
         self._seen = 0
-        self._sum = None
+        self._ndim: int | None = None
+        self._sum: np.ndarray | None = None  # (channels, nf): sum of the periodograms
         self._count = 0
-        self._f = None
         self._win: np.ndarray | None = None
-        self._scale = 1.0
+        self._scale: np.ndarray | None = None
         self._freq: np.ndarray | None = None
+        self._rows: np.ndarray | None = None  # (channels, nper): the segment being done
 
     def update(self, chunk) -> None:
         """Add the next samples (shape (n,) or (n, channels))."""
         x = np.asarray(chunk, float)
-        buf = x if self._buffer is None else np.concatenate([self._buffer, x], axis=0)
+        if self._ndim is None:
+            self._ndim = x.ndim
+        x = x.reshape(x.shape[0], -1)
+        if self._buffer is None or self._buffer.shape[0] == 0:
+            buf = np.ascontiguousarray(x)
+        else:
+            buf = np.concatenate([self._buffer, x], axis=0)
         self._seen += x.shape[0]
         while self._next + self.nper <= min(self._seen, self.n_total):
-            k = self._next - self._buffer_start
-            p = self._periodogram(buf[k : k + self.nper])
-            self._sum = p if self._sum is None else self._sum + p
-            self._f = self._freq
+            self._add_segment(buf, self._next - self._buffer_start)
             self._count += 1
             self._next += self.step
-        keep = self._next - self._buffer_start
-        self._buffer = buf[keep:]
+        self._buffer = buf[self._next - self._buffer_start :]
         self._buffer_start = self._next
 
-    def _periodogram(self, seg: np.ndarray) -> np.ndarray:
-        """:func:`scipy.signal.welch` of one segment of ``nper`` samples (Hann window,
-        constant detrend, density scaling, one-sided): the same operations, along axis 0
-        of the (nper, channels) segment as it is stored (no transposed copies) and without
-        welch's per-call set-up; several times faster for a streamed ride's 13 channels of
-        8192 samples, equal to rounding (tested to 1e-12)."""
+    def _add_segment(self, buf: np.ndarray, k: int) -> None:
+        """Add the periodogram of the segment buf[k:k + nper] (time, channels) to the sum:
+        what :func:`scipy.signal.welch` does to that one segment (Hann window, constant
+        detrend, density scaling, one-sided), without its per-call set-up and copies. The
+        transform runs along rows (channels, nper), written by the compiled
+        :func:`_welch_rows` with the mean removed and the window applied, and the density
+        is added to the sum by :func:`_welch_add`: the same operations in the same order as
+        the numpy expressions (the fallback without numba), bit for bit (tested against
+        :func:`welch_psd` of the whole record to 1e-12). The one-sided factor 2 is folded
+        into the scale (a product by 2 is exact)."""
+        nc = buf.shape[1]
         if self._win is None:
             self._win = _signal().get_window("hann", self.nper)
-            self._scale = 1.0 / ((1.0 / self.dt_s) * (self._win * self._win).sum())
+            scale = 1.0 / ((1.0 / self.dt_s) * (self._win * self._win).sum())
+            nf = self.nper // 2 + 1
+            self._scale = np.full(nf, 2.0 * scale)
+            self._scale[0] = scale
+            if self.nper % 2 == 0:
+                self._scale[-1] = scale
             self._freq = scipy.fft.rfftfreq(self.nper, self.dt_s)
-        x = np.asarray(seg, float)
-        win = self._win if x.ndim == 1 else self._win[:, None]
-        x = x - np.mean(x, axis=0)
-        X = scipy.fft.rfft(win * x, n=self.nper, axis=0)
-        p = X.real * X.real
-        p += X.imag * X.imag
-        p *= self._scale
-        if self.nper % 2:
-            p[1:] *= 2
+            self._sum = np.zeros((nc, nf))
+            # rows of nper + 8 values: rows 2^k values apart fall on the same cache sets
+            # (the transposing write of _welch_rows was 5x slower at nper = 8192)
+            self._rows = np.empty((nc, self.nper + 8))[:, : self.nper]
+        if NUMBA_AVAILABLE:
+            _welch_rows(buf, k, self.nper, self._win, self._rows)
+            X = scipy.fft.rfft(self._rows, n=self.nper, axis=-1)
+            _welch_add(X, self._scale, self._sum)
         else:
-            p[1:-1] *= 2
-        return p
+            seg = buf[k : k + self.nper]
+            y = self._win[:, None] * (seg - np.mean(seg, axis=0))
+            X = scipy.fft.rfft(y, n=self.nper, axis=0)
+            p = X.real * X.real
+            p += X.imag * X.imag
+            p *= self._scale[:, None]
+            self._sum += p.T
 
     def result(self) -> tuple[np.ndarray, np.ndarray]:
         """(frequency_hz, psd) as :func:`welch_psd` returns them."""
@@ -223,6 +275,7 @@ class StreamingWelch:
             raise InputDataError(
                 f"a PSD needs {self.nper} samples; {self._seen} of {self.n_total} were given"
             )
-        f, p = self._f, self._sum / self._count
+        f, p = self._freq, self._sum / self._count
         sel = (f >= self.band_hz[0]) & (f <= self.band_hz[1])
-        return f[sel], p[sel]
+        p = p[:, sel].T
+        return f[sel], (p[:, 0].copy() if self._ndim == 1 else np.ascontiguousarray(p))
