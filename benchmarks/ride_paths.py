@@ -9,7 +9,8 @@ Wk a_w, VDV, MTVV of every body, constant memory), the seed paper's model at dt 
   inputs alone (``RidePlan.road_chunks`` consumed: the split of a ride's cost between the
   wheels' inputs and the dynamics and metrics);
 * the same sine ride under the unilateral contact law (``contact="unilateral"``; the tyres
-  never lift off on this road, so every step pays the evaluation of the law);
+  never lift off on this road, so every step pays the evaluation of the law), and the
+  curb under it (the rear tyres lift off once: the law's correction runs);
 * the sine ride with streamed spectra (``spectra=True``, what the web page's time route
   asks) and with contact and spectra together;
 * the textbook Newmark loop (numpy, LU solve per step: ``peers.numpy_textbook``).
@@ -95,6 +96,7 @@ def bench_ride_paths(quick: bool) -> dict:
     paths = [(f"summary, {LABELS[k]}", path(ROADS[k])) for k in ROADS]
     paths += [
         ("contact (unilateral), sine road", path(ROADS["sine"], contact="unilateral")),
+        ("contact (unilateral), curb 30 mm", path(ROADS["curb"], contact="unilateral")),
         ("spectra, sine road", path(ROADS["sine"], spectra=True)),
         ("contact + spectra, sine road", path(ROADS["sine"], contact="unilateral", spectra=True)),
     ]
@@ -115,6 +117,7 @@ def bench_ride_paths(quick: bool) -> dict:
     for r in rows:
         r["textbook_over_this"] = textbook / r["us_per_step"]
         r["over_summary"] = r["us_per_step"] / base
+        r["extra_us_per_step"] = r["us_per_step"] - base  # what the path adds per step
         r["cpu_textbook_over_this"] = textbook_cpu / r["cpu_us_per_step"]
         r["cpu_over_summary"] = r["cpu_us_per_step"] / base_cpu
     return {
