@@ -141,25 +141,37 @@ def welch_psd(signal, dt_s: float, band_hz=(0.5, 80.0), max_segment: int = 8192)
 
 
 @njit_exact
-def _welch_rows(buf, k, nper, win, out):  # pragma: no cover - compiled
-    """out[c, i] = win[i] (buf[k + i, c] - m_c): segment buf[k:k + nper] of a (time,
-    channel) record, mean removed and Hann-windowed, one row per channel (the layout the
-    transform runs fastest on). m_c is summed in time order and divided by nper, the
+def _welch_rows(a, b, k, nper, win, out):  # pragma: no cover - compiled
+    """out[c, i] = win[i] (r[k + i, c] - m_c) for the segment r[k:k + nper] of the (time,
+    channel) record r = a followed by b (the samples kept from the last chunk, then this
+    chunk: no joined copy), mean removed and Hann-windowed, one row per channel (the layout
+    the transform runs fastest on). m_c is summed in time order and divided by nper, the
     operations of ``np.mean(segment, axis=0)`` (numpy's reduction along the first axis),
     so the rows are bit for bit those of :func:`scipy.signal.welch`'s detrend and window."""
-    nc = buf.shape[1]
+    nc = out.shape[0]
+    na = a.shape[0]
     m = np.empty(nc)
     for c in range(nc):
-        m[c] = buf[k, c]
+        m[c] = a[k, c] if k < na else b[k - na, c]
     for i in range(1, nper):
-        for c in range(nc):
-            m[c] += buf[k + i, c]
+        r = k + i
+        if r < na:
+            for c in range(nc):
+                m[c] += a[r, c]
+        else:
+            for c in range(nc):
+                m[c] += b[r - na, c]
     for c in range(nc):
         m[c] = m[c] / nper
     for i in range(nper):
+        r = k + i
         wi = win[i]
-        for c in range(nc):
-            out[c, i] = wi * (buf[k + i, c] - m[c])
+        if r < na:
+            for c in range(nc):
+                out[c, i] = wi * (a[r, c] - m[c])
+        else:
+            for c in range(nc):
+                out[c, i] = wi * (b[r - na, c] - m[c])
 
 
 @njit_exact
@@ -219,30 +231,31 @@ class StreamingWelch:
         x = np.asarray(chunk, float)
         if self._ndim is None:
             self._ndim = x.ndim
-        x = x.reshape(x.shape[0], -1)
-        if self._buffer is None or self._buffer.shape[0] == 0:
-            buf = np.ascontiguousarray(x)
-        else:
-            buf = np.concatenate([self._buffer, x], axis=0)
+        x = np.ascontiguousarray(x.reshape(x.shape[0], -1))
+        left = self._buffer if self._buffer is not None else x[:0]
         self._seen += x.shape[0]
         while self._next + self.nper <= min(self._seen, self.n_total):
-            self._add_segment(buf, self._next - self._buffer_start)
+            self._add_segment(left, x, self._next - self._buffer_start)
             self._count += 1
             self._next += self.step
-        self._buffer = buf[self._next - self._buffer_start :]
+        keep = self._next - self._buffer_start
+        if keep >= left.shape[0]:  # what is left lies in this chunk
+            self._buffer = x[keep - left.shape[0] :]
+        else:
+            self._buffer = np.concatenate([left[keep:], x], axis=0)
         self._buffer_start = self._next
 
-    def _add_segment(self, buf: np.ndarray, k: int) -> None:
-        """Add the periodogram of the segment buf[k:k + nper] (time, channels) to the sum:
-        what :func:`scipy.signal.welch` does to that one segment (Hann window, constant
-        detrend, density scaling, one-sided), without its per-call set-up and copies. The
-        transform runs along rows (channels, nper), written by the compiled
-        :func:`_welch_rows` with the mean removed and the window applied, and the density
-        is added to the sum by :func:`_welch_add`: the same operations in the same order as
-        the numpy expressions (the fallback without numba), bit for bit (tested against
-        :func:`welch_psd` of the whole record to 1e-12). The one-sided factor 2 is folded
-        into the scale (a product by 2 is exact)."""
-        nc = buf.shape[1]
+    def _add_segment(self, left: np.ndarray, right: np.ndarray, k: int) -> None:
+        """Add the periodogram of the segment [k, k + nper) of the record ``left`` followed
+        by ``right`` (time, channels) to the sum: what :func:`scipy.signal.welch` does to
+        that one segment (Hann window, constant detrend, density scaling, one-sided),
+        without its per-call set-up and copies. The transform runs along rows (channels,
+        nper), written by the compiled :func:`_welch_rows` with the mean removed and the
+        window applied, and the density is added to the sum by :func:`_welch_add`: the same
+        operations in the same order as the numpy expressions (the fallback without numba),
+        bit for bit (tested against :func:`welch_psd` of the whole record to 1e-12). The
+        one-sided factor 2 is folded into the scale (a product by 2 is exact)."""
+        nc = right.shape[1]
         if self._win is None:
             self._win = _signal().get_window("hann", self.nper)
             scale = 1.0 / ((1.0 / self.dt_s) * (self._win * self._win).sum())
@@ -257,11 +270,16 @@ class StreamingWelch:
             # (the transposing write of _welch_rows was 5x slower at nper = 8192)
             self._rows = np.empty((nc, self.nper + 8))[:, : self.nper]
         if NUMBA_AVAILABLE:
-            _welch_rows(buf, k, self.nper, self._win, self._rows)
+            _welch_rows(left, right, k, self.nper, self._win, self._rows)
             X = scipy.fft.rfft(self._rows, n=self.nper, axis=-1)
             _welch_add(X, self._scale, self._sum)
         else:
-            seg = buf[k : k + self.nper]
+            na = left.shape[0]
+            parts = [
+                left[min(k, na) : k + self.nper],
+                right[max(k - na, 0) : max(k + self.nper - na, 0)],
+            ]
+            seg = np.concatenate(parts, axis=0)
             y = self._win[:, None] * (seg - np.mean(seg, axis=0))
             X = scipy.fft.rfft(y, n=self.nper, axis=0)
             p = X.real * X.real
