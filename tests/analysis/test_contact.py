@@ -534,3 +534,37 @@ def test_bare_matrices_of_a_planar_model_are_refused():
         C.contact_elements(p13, "unilateral").static_force_n,
         rtol=1e-12,
     )
+
+
+def test_scalar_law_is_the_elements_law(thin_cushion):
+    """contact_law's law on scalars (what the compiled loops call: law_w, engaged_w,
+    flagged_w, force_w) is ContactElements' numpy law, element by element, for tyres and the
+    stop, every sign of w, active and not."""
+    from wheelvib.analysis import contact_law as law
+
+    s = assemble(thin_cushion)
+    el = C.contact_elements(thin_cushion, "unilateral", system=s)
+    assert el.n >= 5  # four tyres and the cushion stop
+    rng = np.random.default_rng(7)
+    x = rng.normal(scale=1e-2, size=s.n_bodies)
+    v = rng.normal(scale=1e-1, size=s.n_bodies)
+    y0 = rng.normal(scale=1e-2, size=len(s.input_names))
+    y0d = rng.normal(scale=1e-1, size=len(s.input_names))
+    w, comp = el.evaluate(x, v, y0, y0d)
+    el_int, el_num = el.packed()
+    for e in range(el.n):
+        i, j = el_int[e, law.EL_UPPER], el_int[e, law.EL_LOWER]
+        p = el_int[e, law.EL_INPUT]
+        d = (x[j] if j >= 0 else y0[p]) - x[i]
+        dd = (v[j] if j >= 0 else y0d[p]) - v[i]
+        sign, corr = el_num[e, law.EL_SIGN], el_num[e, law.EL_CORRECTED]
+        we = law.law_w(sign, el_num[e, law.EL_STIFFNESS], el_num[e, law.EL_DAMPING],
+                       el_num[e, law.EL_OFFSET], d, dd)  # fmt: skip
+        assert we == pytest.approx(w[e], rel=1e-12, abs=1e-9)
+        assert el_num[e, law.EL_STATIC] + d == pytest.approx(comp[e], rel=1e-12, abs=1e-15)
+        for trial in (we, -abs(we) - 1.0, abs(we) + 1.0):
+            t = np.full(el.n, trial)
+            assert law.engaged_w(corr, trial) == el.engaged(t)[e]
+            assert law.force_w(sign, corr, trial) == el.forces(t)[e]
+            for act in (0, 1):
+                assert law.flagged_w(corr, trial, act) == el.flagged(t, np.full(el.n, act))[e]

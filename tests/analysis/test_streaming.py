@@ -146,6 +146,35 @@ def test_streaming_welch_equals_welch_of_the_whole_record(n, chunk):
     np.testing.assert_allclose(p, p_ref, rtol=1e-12)
 
 
+def test_streaming_welch_compiled_segments_equal_the_numpy_expressions(monkeypatch):
+    """The compiled segment passes (_welch_rows, _welch_add) do numpy's operations in
+    numpy's order: the spectra of every chunking (segments inside a chunk and straddling
+    two) equal the numpy fallback's bit for bit, and a 1-D record gives a 1-D PSD (numpy
+    sums a single column's mean pairwise, the compiled pass in time order as for several:
+    the 1-D record is checked against its column of the compiled run)."""
+    from wheelvib.analysis import spectral
+
+    rng = np.random.default_rng(5)
+    n = 20_001
+    x = rng.normal(size=(n, 4)) + 0.25
+
+    def psd(chunk):
+        w = spectral.StreamingWelch(n, 1e-3)
+        for i in range(0, n, chunk):
+            w.update(x[i : i + chunk])
+        return w.result()[1]
+
+    compiled = {chunk: psd(chunk) for chunk in (997, 5000, 16_384, n)}
+    w = spectral.StreamingWelch(n, 1e-3)  # one channel: each mean summed in time order too
+    w.update(x[:7000, 0])
+    w.update(x[7000:, 0])
+    np.testing.assert_array_equal(w.result()[1], compiled[n][:, 0])
+    monkeypatch.setattr(spectral, "NUMBA_AVAILABLE", False)
+    reference = psd(n)
+    for chunk, p in compiled.items():
+        np.testing.assert_array_equal(p, reference, err_msg=f"chunks of {chunk}")
+
+
 def test_streaming_welch_needs_the_whole_first_segment():
     from wheelvib.analysis.spectral import StreamingWelch
 
