@@ -946,9 +946,11 @@ def ride(
     spectra : bool
         Streamed time route (``summary_only``): also estimate every body's acceleration PSD
         chunk by chunk (Welch, :class:`wheelvib.analysis.streaming.WelchConsumer`), kept in
-        ``RideResult.psd``. Off by default: it needs every chunk's accelerations, so the
-        ride leaves the fused kernel (:mod:`wheelvib.analysis.fused`) for the reference
-        stream, about 3x slower. The in-memory route always has its spectra.
+        ``RideResult.psd``. Off by default: the fused kernel (:mod:`wheelvib.analysis.fused`)
+        then writes every chunk's accelerations and each Welch segment is transformed, which
+        adds about half a summary ride's cost per step (docs/performance.md, "Where a
+        contact ride's and a spectra ride's extra time went"). The in-memory route always
+        has its spectra.
     method, integrator : str, optional
         Earlier names of ``route`` and ``scheme`` (still accepted).
     body_weight_kg, seated_mass_kg : float, optional
