@@ -208,3 +208,21 @@ def test_leave_one_out_in_workers_equals_in_process(paper_model_module, syntheti
     two = calibrate(paper_model_module, synthetic, spec, workers=2, **kw)
     assert [x.to_dict() for x in one.leave_one_out] == [x.to_dict() for x in two.leave_one_out]
     assert one.fit.value_map() == two.fit.value_map()
+
+
+def test_logged_metrics_equal_the_verdicts_bit_for_bit(herl_rides):
+    """The fit's a_w and VDV of a logged ride (:func:`logged_a_w_vdv`, no band-limit
+    assessment) are those of ``BodyVerdict.from_record(..., band_limited=True)`` exactly."""
+    from wheelvib.comfort.band_limited import record_as_logged
+    from wheelvib.comfort.verdict import BodyVerdict
+    from wheelvib.fitting.calibration import logged_a_w_vdv, ride_plans
+    from wheelvib.model.io import read_model
+
+    model = read_model("paper13_herl2014")
+    for r, plan in zip(herl_rides[1:3], ride_plans(model, herl_rides[1:3]), strict=True):
+        res = plan.response()
+        acc = res.acceleration_m_s2[:, res.body(r.body)]
+        rec, rate = record_as_logged(acc, 1.0 / plan.dt_s, r.sample_rate_hz)
+        v = BodyVerdict.from_record(rec, rate, "Wk", band_limited=True)
+        assert logged_a_w_vdv(rec, rate, "Wk") == (v.a_w_m_s2, v.vdv_m_s1_75)
+        assert v.a_w_m_s2 > 0.1

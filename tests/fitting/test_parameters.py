@@ -201,3 +201,41 @@ def test_complex_transmissibility_matches_core(paper_model, reference):
     np.testing.assert_allclose(
         np.abs(complex_transmissibility(paper_model, F, "head", reference)), T, rtol=1e-12
     )
+
+
+def test_warm_start_reuses_the_known_rows_and_ends_where_a_cold_start_does():
+    """A leave-one-out refit warm-started at the full fit's optimum (its internal
+    coordinates, and its residuals and Jacobian there, the kept rows) skips the first
+    evaluation and the first Jacobian (P + 1 evaluations) and ends where a start at the
+    full fit's values ends (the iteration is the same: scipy's 2-point differences)."""
+    import numpy as np
+
+    from wheelvib.fitting.parameters import least_squares_fit, make_spec
+
+    x = np.linspace(0.0, 1.0, 7)
+    y = 2.0 * np.exp(-1.3 * x) + 0.01 * np.cos(9 * x)
+    specs = [make_spec("a", 0.1, 10.0), make_spec("b", 0.1, 10.0)]
+
+    def residuals_on(keep, calls):
+        def r(v):
+            calls.append(1)
+            return (v["a"] * np.exp(-v["b"] * x) - y)[keep]
+
+        return r
+
+    every = np.arange(x.size)
+    full = least_squares_fit(residuals_on(every, []), specs, [1.0, 1.0], tolerance=1e-10,
+                             diff_step=1e-6)  # fmt: skip
+    keep = every[every != 3]
+    cold_calls, warm_calls = [], []
+    start = list(full.values)
+    cold = least_squares_fit(residuals_on(keep, cold_calls), specs, start, tolerance=1e-10,
+                             diff_step=1e-6)  # fmt: skip
+    known = (full.internal, full.residuals[keep], full.jacobian[keep])
+    warm = least_squares_fit(residuals_on(keep, warm_calls), specs, start, tolerance=1e-10,
+                             diff_step=1e-6, warm=known)  # fmt: skip
+    # to the optimiser's tolerance (the refit moved from the full fit's optimum by far more)
+    np.testing.assert_allclose(warm.values, cold.values, rtol=1e-7)
+    assert np.max(np.abs(cold.values / full.values - 1.0)) > 1e-4
+    assert len(warm_calls) == len(cold_calls) - (len(specs) + 1)
+    np.testing.assert_allclose(full.jacobian.shape, (x.size, len(specs)))

@@ -52,7 +52,7 @@ from typing import IO, Any
 
 import numpy as np
 
-from wheelvib.comfort.band_limited import record_as_logged
+from wheelvib.comfort.band_limited import record_as_logged, weight_for_evaluation
 from wheelvib.comfort.verdict import BodyVerdict
 from wheelvib.errors import InputDataError, ParameterError
 from wheelvib.excitation.road_spec import RoadSpec, implausible, parse_road
@@ -299,13 +299,33 @@ def predict_planned(
     for plan, r in zip(plans, rides, strict=True):
         if r.sample_rate_hz is None:
             v = plan.run().bodies[r.body]
-        else:
-            response = plan.response(check=check)
-            acc = response.acceleration_m_s2[:, response.body(r.body)]
-            rec, rate = record_as_logged(acc, 1.0 / plan.dt_s, r.sample_rate_hz)
-            v = BodyVerdict.from_record(rec, rate, plan.options.weighting, band_limited=True)
-        out.append(RidePrediction(r.ride_id, r.body, v.a_w_m_s2, v.vdv_m_s1_75))
+            out.append(RidePrediction(r.ride_id, r.body, v.a_w_m_s2, v.vdv_m_s1_75))
+            continue
+        response = plan.response(check=check)
+        acc = response.acceleration_m_s2[:, response.body(r.body)]
+        rec, rate = record_as_logged(acc, 1.0 / plan.dt_s, r.sample_rate_hz)
+        a_w, vdv = logged_a_w_vdv(rec, rate, plan.options.weighting)
+        out.append(RidePrediction(r.ride_id, r.body, a_w, vdv))
     return tuple(out)
+
+
+def logged_a_w_vdv(record: np.ndarray, rate_hz: float, weighting: str) -> tuple[float, float]:
+    """a_w and VDV of a logged record evaluated band-limited (issue 16), as
+    ``BodyVerdict.from_record(record, rate_hz, weighting, band_limited=True)`` gives them,
+    bit for bit (the same weighting chain, :func:`~wheelvib.comfort.band_limited.
+    weight_for_evaluation`, and the same sums: ISO 2631-1 clause 6.1 eq. 1 and clause 6.3.2
+    eq. 3), without what a calibration does not read: the band-limit assessment
+    (:meth:`~wheelvib.comfort.verdict.BodyVerdict.mark_band_limited`, a spectral fit of the
+    record's tail, about a fifth of an evaluation), the MTVV's running r.m.s., the comfort
+    and health verdicts (tests/fitting/test_calibration.py compares the two)."""
+    rw, _ = weight_for_evaluation(record, rate_hz, weighting, True, None)
+    a = np.asarray(rw.weighted, float)
+    if a.ndim != 1 or a.size == 0 or not np.all(np.isfinite(a)):
+        # the verdict's own checks and messages
+        v = BodyVerdict.from_record(record, rate_hz, weighting, band_limited=True)
+        return v.a_w_m_s2, v.vdv_m_s1_75
+    fs = float(rw.sample_rate_hz)
+    return float(np.sqrt(np.mean(a**2))), float((np.sum(a**4) / fs) ** 0.25)
 
 
 def predict_rides(
@@ -569,10 +589,12 @@ def _fit_on(
     dt_s: float | None,
     max_evaluations: int,
     plans: Sequence[RidePlan] | None = None,
+    warm: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> LeastSquaresFit:
     """The least-squares fit of ``specs`` to ``rides`` (module docstring); every evaluation
     re-runs the rides' prepared plans with the trial values (``plans``: those of ``model``
-    for ``rides``, default built here)."""
+    for ``rides``, default built here; ``warm``: as :func:`~wheelvib.fitting.parameters.
+    least_squares_fit`'s)."""
     plans = ride_plans(model, rides, seed=seed, dt_s=dt_s) if plans is None else tuple(plans)
 
     def residuals(values):
@@ -583,9 +605,19 @@ def _fit_on(
         trial = [p.with_parameters(values) for p in plans]
         return ride_residuals(rides, predict_planned(trial, rides, check=False))
 
-    return least_squares_fit(
-        residuals, specs, start, max_nfev=max_evaluations, tolerance=1e-8, diff_step=DIFF_STEP
-    )
+    return least_squares_fit(residuals, specs, start, max_nfev=max_evaluations, tolerance=1e-8,
+                             diff_step=DIFF_STEP, warm=warm)  # fmt: skip
+
+
+def residual_rows(rides: Sequence[MeasuredRide], keep: Sequence[int]) -> np.ndarray:
+    """Indices, in :func:`ride_residuals` of ``rides``, of the residuals of the rides
+    ``keep`` (in order): the residuals of those rides alone."""
+    vdv_row = {}
+    for j, r in enumerate(rides):
+        if r.vdv_m_s1_75 is not None:
+            vdv_row[j] = len(rides) + len(vdv_row)
+    kept = list(keep)
+    return np.array(kept + [vdv_row[j] for j in kept if j in vdv_row], dtype=np.int64)
 
 
 def _refit_without(
@@ -597,11 +629,17 @@ def _refit_without(
     seed: int,
     dt_s: float | None,
     max_evaluations: int,
+    warm: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> LeaveOneOut:
-    """Ride ``i`` predicted by the model refitted without it (one leave-one-out task)."""
+    """Ride ``i`` predicted by the model refitted without it (one leave-one-out task),
+    started at the full fit's optimum; ``warm`` = (its internal coordinates, residuals,
+    Jacobian) of all the rides, whose rows of the other rides the refit starts with."""
     r = rides[i]
     rest = tuple(rides[:i]) + tuple(rides[i + 1 :])
-    f_i = _fit_on(model, rest, specs, start, seed, dt_s, max_evaluations)
+    if warm is not None:
+        rows = residual_rows(rides, [j for j in range(len(rides)) if j != i])
+        warm = (warm[0], np.asarray(warm[1])[rows], np.asarray(warm[2])[rows])
+    f_i = _fit_on(model, rest, specs, start, seed, dt_s, max_evaluations, warm=warm)
     m_i = model.with_parameters(expand_values(f_i.value_map()))
     (p_i,) = predict_rides(m_i, [r], seed=seed, dt_s=dt_s)
     return LeaveOneOut(r.ride_id, r.body, r.a_w_m_s2, r.a_w_sd_m_s2, p_i.a_w_m_s2, f_i.value_map())
@@ -618,10 +656,15 @@ def _leave_one_out(
     progress: Callable[[int, int], None] | None,
     workers: int | concurrent.futures.Executor = 1,
 ) -> tuple[LeaveOneOut, ...]:
-    """Each ride predicted by the model refitted without it (from ``fit`` as start); the
-    refits are independent, so with ``workers`` > 1 they run in worker processes."""
+    """Each ride predicted by the model refitted without it, warm-started at ``fit``'s
+    optimum: its values, and its residuals and Jacobian there (the other rides' rows), so a
+    refit's first Jacobian is not computed again. The refits are independent, so with
+    ``workers`` > 1 they run in worker processes."""
     start = tuple(float(v) for v in fit.values)
-    tasks = [(model, tuple(rides), i, specs, start, seed, dt_s, max_evaluations)
+    warm = None
+    if fit.internal is not None and fit.jacobian is not None:
+        warm = (fit.internal, fit.residuals, fit.jacobian)
+    tasks = [(model, tuple(rides), i, specs, start, seed, dt_s, max_evaluations, warm)
              for i in range(len(rides))]  # fmt: skip
     return tuple(run_tasks(_refit_without, tasks, workers, preload=_PRELOAD, progress=progress))
 

@@ -393,6 +393,10 @@ class LeastSquaresFit:
     n_function_evaluations: int
     success: bool
     message: str
+    #: The optimum in the internal (log) coordinates and the Jacobian of the residuals there
+    #: (what a warm start of a related fit reuses: :func:`least_squares_fit`'s ``warm``).
+    internal: np.ndarray | None = field(default=None, compare=False, repr=False)
+    jacobian: np.ndarray | None = field(default=None, compare=False, repr=False)
 
     def value_map(self) -> dict[str, float]:
         """``{spec name: fitted value}`` (tied names kept joined)."""
@@ -420,6 +424,7 @@ def least_squares_fit(
     max_nfev: int = 2000,
     tolerance: float = 1e-12,
     diff_step: float | None = None,
+    warm: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> LeastSquaresFit:
     """Minimise ``sum(residuals(values)**2)`` over ``parameters`` within their bounds.
 
@@ -435,6 +440,14 @@ def least_squares_fit(
     diff_step : float, optional
         Relative finite-difference step of the Jacobian (default: scipy's; larger for
         residuals computed by simulation, whose round-off is larger).
+    warm : (theta, f, J), optional
+        A warm start: the internal coordinates to start from (e.g. a related fit's
+        :attr:`LeastSquaresFit.internal`, instead of ``start``), with the residuals ``f`` and
+        their Jacobian ``J`` there, already known (e.g. the rows of a leave-one-out refit in
+        the full fit's). The first evaluation and the first Jacobian are then not computed
+        again; every later Jacobian is scipy's own forward difference (``approx_derivative``
+        with the same relative step, the residuals at the point and the bounds), so the
+        iteration is the one a start at ``theta`` would take.
     """
     names = tuple(p.name for p in parameters)
     p0 = np.array(
@@ -449,9 +462,17 @@ def least_squares_fit(
     def to_values(t):
         return {p.name: float(p.from_internal(ti)) for p, ti in zip(parameters, t, strict=True)}
 
+    def fun(t):
+        return residuals(to_values(t))
+
+    jac: Any = "2-point"
+    if warm is not None:
+        t0 = np.array(warm[0], float)
+        fun, jac = _warm_started(fun, t0, warm[1], warm[2], diff_step, (lo, hi))
     res = optimize.least_squares(
-        lambda t: residuals(to_values(t)),
+        fun,
         t0,
+        jac=jac,
         bounds=(lo, hi),
         method="trf",
         x_scale="jac",
@@ -518,7 +539,39 @@ def least_squares_fit(
         n_function_evaluations=int(res.nfev),
         success=bool(res.success),
         message=str(res.message),
+        internal=np.array(t, float),
+        jacobian=J,
     )
+
+
+def _warm_started(fun, t0, f0, J0, diff_step, bounds):
+    """(fun, jac) of :func:`least_squares_fit`'s warm start: ``fun`` answers the start
+    ``t0`` with the known ``f0`` once, ``jac`` the known ``J0`` there; elsewhere ``jac`` is
+    the forward difference scipy's ``jac="2-point"`` computes (from the residuals of the
+    point, which least squares has always just evaluated when it asks for a Jacobian)."""
+    from scipy.optimize._numdiff import approx_derivative  # scipy's own "2-point"
+
+    known = {"f": np.array(f0, float), "J": np.array(J0, float)}
+    last: dict[str, np.ndarray] = {}
+
+    def fun_w(t):
+        t = np.asarray(t, float)
+        if "f" in known and np.array_equal(t, t0):
+            f = known.pop("f")
+        else:
+            f = np.asarray(fun(t), float)
+        last["t"], last["f"] = t.copy(), f
+        return f
+
+    def jac_w(t, *_):
+        t = np.asarray(t, float)
+        if "J" in known and np.array_equal(t, t0):
+            return known.pop("J")
+        known.pop("J", None)
+        f = last["f"] if "t" in last and np.array_equal(last["t"], t) else None
+        return approx_derivative(fun, t, method="2-point", rel_step=diff_step, f0=f, bounds=bounds)
+
+    return fun_w, jac_w
 
 
 @dataclass(frozen=True)
