@@ -174,13 +174,23 @@ def run_tasks(
     *,
     preload: Sequence[str] = (),
     progress: Callable[[int, int], None] | None = None,
+    caller: bool = False,
 ) -> list[Any]:
     """``[fn(*task) for task in tasks]``, in order: in this process when one worker would do
     (``workers`` <= 1 or a single task), else in a :func:`watched_process_pool` of
     :func:`worker_count` workers, or in ``workers`` itself when it is an executor already
     running (so that several rounds of tasks share its workers; ``fn`` and the tasks must
-    pickle). ``progress(done, total)`` after each task, in completion order."""
+    pickle). ``progress(done, total)`` after each task, in completion order.
+
+    ``caller=True`` (with an executor): this process works too, in a thread, taking the
+    next task whenever it is free, as the executor's workers do (at most as many tasks in
+    the executor as it has workers). A pool of N - 1 workers and the caller then keep N
+    cores busy, and the caller starts at once, while its workers are still starting
+    (:func:`watched_process_pool`'s fork server importing the package). ``fn`` must then be
+    safe to run in a thread beside the caller (numba's compiled kernels release the GIL)."""
     if isinstance(workers, concurrent.futures.Executor):
+        if caller:
+            return _collect_with_caller(workers, fn, tasks, progress)
         return _collect(workers, fn, tasks, progress)
     n = worker_count(workers, len(tasks))
     out: list[Any] = [None] * len(tasks)
@@ -201,4 +211,68 @@ def _collect(pool, fn, tasks, progress) -> list[Any]:
         out[futs[fut]] = fut.result()
         if progress is not None:
             progress(done, len(tasks))
+    return out
+
+
+def _collect_with_caller(pool, fn, tasks, progress) -> list[Any]:
+    """:func:`run_tasks` with the caller as one more worker (``caller=True``)."""
+    n_pool = max(1, int(getattr(pool, "_max_workers", 1) or 1))
+    out: list[Any] = [None] * len(tasks)
+    lock = threading.Lock()
+    state = {"next": 0, "done": 0, "failed": False}
+    errors: list[BaseException] = []
+
+    def take() -> int | None:
+        with lock:
+            if state["failed"] or state["next"] >= len(tasks):
+                return None
+            state["next"] += 1
+            return state["next"] - 1
+
+    def finished(i: int, value: Any) -> None:
+        with lock:
+            out[i] = value
+            state["done"] += 1
+            if progress is not None:
+                progress(state["done"], len(tasks))
+
+    def local(i: int | None) -> None:
+        while i is not None:
+            try:
+                value = fn(*tasks[i])
+            except BaseException as exc:  # re-raised in the caller's thread below
+                with lock:
+                    state["failed"] = True
+                errors.append(exc)
+                return
+            finished(i, value)
+            i = take()
+
+    # the caller's first task is its own (the first), the pool's workers take the next ones
+    thread = threading.Thread(target=local, args=(take(),), name="wheelvib-caller-worker",
+                              daemon=True)  # fmt: skip
+    pending: dict[concurrent.futures.Future, int] = {}
+
+    def fill() -> None:
+        while len(pending) < n_pool and (i := take()) is not None:
+            pending[pool.submit(fn, *tasks[i])] = i
+
+    fill()
+    thread.start()
+    try:
+        while pending:
+            done, _ = concurrent.futures.wait(
+                pending, return_when=concurrent.futures.FIRST_COMPLETED
+            )
+            for fut in done:
+                i = pending.pop(fut)
+                finished(i, fut.result())
+            fill()
+    except BaseException:
+        with lock:
+            state["failed"] = True
+        raise
+    thread.join()
+    if errors:
+        raise errors[0]
     return out

@@ -666,7 +666,14 @@ def _leave_one_out(
         warm = (fit.internal, fit.residuals, fit.jacobian)
     tasks = [(model, tuple(rides), i, specs, start, seed, dt_s, max_evaluations, warm)
              for i in range(len(rides))]  # fmt: skip
-    return tuple(run_tasks(_refit_without, tasks, workers, preload=_PRELOAD, progress=progress))
+    return tuple(run_tasks(_refit_without, tasks, workers, preload=_PRELOAD, progress=progress,
+                           caller=_is_own_pool(workers)))  # fmt: skip
+
+
+def _is_own_pool(workers) -> bool:
+    """Whether ``workers`` is the pool :func:`calibrate` started (N - 1 workers, the
+    caller working beside them: :func:`wheelvib.processes.run_tasks`' ``caller``)."""
+    return bool(getattr(workers, "_wheelvib_calibration_pool", False))
 
 
 #: Modules a calibration worker imports once (wheelvib.processes.watched_process_pool).
@@ -759,15 +766,20 @@ def calibrate(
         Name of the calibrated model (default ``<model>-calibrated``).
     workers : int, None or Executor
         Worker processes for the independent fits (one per contact law, one per
-        leave-one-out refit), started once for all of them; 1: all in this process; None:
-        the machine's cores when the rides are long enough (:func:`calibration_workers`); or
-        a running process pool to use. The values do not depend on it.
+        leave-one-out refit), started once for all of them: N processes in all, this one
+        (taking tasks in a thread as a worker does) and N - 1 workers; 1: all in this
+        process; None: the machine's cores when the rides are long enough
+        (:func:`calibration_workers`); or a running process pool to use (this process then
+        waits). The values do not depend on it.
     """
     if not isinstance(workers, concurrent.futures.Executor):
         n = calibration_workers(tuple(rides), workers, dt_s)
         several = (contact is not None and not isinstance(contact, str)) or leave_one_out
         if n > 1 and several:
-            with watched_process_pool(n, preload=_PRELOAD) as pool:
+            # n - 1 workers and this process (run_tasks' caller): this process starts
+            # computing at once, while the workers' fork server imports the package
+            with watched_process_pool(n - 1, preload=_PRELOAD) as pool:
+                pool._wheelvib_calibration_pool = True  # type: ignore[attr-defined]
                 return calibrate(model, rides, parameters, seed=seed, dt_s=dt_s,
                                  leave_one_out=leave_one_out, source=source,
                                  progress=progress, max_evaluations=max_evaluations,
@@ -797,7 +809,8 @@ def calibrate(
     if len(laws) > 1:
         tasks = [(model, law, rides, specs, seed, dt_s, source, max_evaluations, name)
                  for law in laws]  # fmt: skip
-        results = run_tasks(_calibrate_under, tasks, n_workers, preload=_PRELOAD)
+        results = run_tasks(_calibrate_under, tasks, n_workers, preload=_PRELOAD,
+                            caller=_is_own_pool(n_workers))  # fmt: skip
         costs = [float(np.sum(r.fit.residuals**2)) for r in results]
         i_best = int(np.argmin(costs))
         chosen = results[i_best]
