@@ -245,3 +245,28 @@ def test_parquet_from_buffers_is_what_pa_table_writes(tmp_path):
     back = pq.read_table(tmp_path / "r.parquet")
     assert back.schema.metadata[b"wheelvib_sweep_hash"] == b"abc"
     np.testing.assert_array_equal(back.column("seat_a_w").to_numpy(), table["seat_a_w"])
+
+
+def test_row_systems_are_each_rows_assembly_bit_for_bit():
+    """The batched time-route sweep's matrices of all rows at once
+    (:func:`wheelvib.design.sweep.row_systems`) are ``assemble(model.with_parameters(row))``
+    of every row, bit for bit (masses, tied links, dampings); a field the assembly rule
+    does not cover gives None (row-by-row assembly)."""
+    from wheelvib.design.sweep import row_systems
+    from wheelvib.fitting.parameters import expand_values
+    from wheelvib.model.assembly import assemble
+
+    model = default_model()
+    names = ("k7.stiffness_n_per_m", "k10.stiffness_n_per_m+k11.stiffness_n_per_m",
+             "k7.damping_n_s_per_m", "head.mass_kg")  # fmt: skip
+    rng = np.random.default_rng(3)
+    rows = np.column_stack([rng.uniform(1e4, 8e4, 5), rng.uniform(1e5, 3e5, 5),
+                            rng.uniform(100, 1500, 5), rng.uniform(3, 6, 5)])  # fmt: skip
+    systems = row_systems(model, names, rows)
+    assert systems is not None and len(systems) == 5
+    for row, s in zip(rows, systems, strict=True):
+        values = dict(zip(names, map(float, row), strict=True))
+        ref = assemble(model.with_parameters(expand_values(values)))
+        for f in ("mass", "damping", "stiffness", "input_stiffness", "input_damping"):
+            np.testing.assert_array_equal(getattr(s, f), getattr(ref, f))
+    assert row_systems(model, ("front_left.wheel_radius_m",), rows[:, :1]) is None

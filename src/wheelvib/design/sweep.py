@@ -82,6 +82,7 @@ from wheelvib.limits import (
     require_cost,
     require_number,
 )
+from wheelvib.model.assembly import SystemMatrices, assemble, mass_diagonal
 from wheelvib.model.io import model_from_dict, model_to_toml
 from wheelvib.model.topology import Model
 from wheelvib.processes import watched_process_pool
@@ -318,10 +319,93 @@ def _batchable(model: Model, names: Sequence[str], ctx: OutputContext) -> bool:
     return all(t.rsplit(".", 1)[-1] in _BATCHABLE_FIELDS for n in names for t in n.split("+"))
 
 
-def _batch_time_outputs(models: Sequence[Model], outputs: Sequence[str], ctx) -> np.ndarray:
+def row_systems(
+    model: Model, names: Sequence[str], rows: np.ndarray
+) -> list[SystemMatrices] | None:
+    """``[assemble(model.with_parameters(row)) for row in rows]`` bit for bit, for rows
+    that set masses, link stiffnesses and dampings of a 1-D model (:func:`_batchable`),
+    without a Model per row: the seed paper's assembly rule
+    (:func:`wheelvib.model.assembly.assemble`, eqs. 34-60) run once over all rows, each
+    link's contribution added in the model's link order, so every entry is the same sum
+    of the same numbers in the same order as one row's own assembly. None where that does
+    not apply (a planar model, another field, a name the model does not have) or where the
+    first row does not reproduce :func:`~wheelvib.model.assembly.assemble` exactly: the
+    caller then assembles row by row."""
+    if model.is_planar or rows.ndim != 2 or rows.shape[0] == 0:
+        return None
+    bodies, inputs = model.body_names, model.input_names
+    bi = {b: i for i, b in enumerate(bodies)}
+    ii = {p: i for i, p in enumerate(inputs)}
+    links = {ln.name: ln for ln in model.links}
+    mass_of = {b.name: b for b in model.bodies}
+    values: dict[tuple[str, str], np.ndarray] = {}
+    for j, name in enumerate(names):
+        for t in name.split("+"):
+            record, _, fld = t.rpartition(".")
+            known = record in mass_of if fld == "mass_kg" else record in links
+            if (
+                fld not in _BATCHABLE_FIELDS
+                or not known
+                or (record in mass_of) == (record in links)
+            ):
+                return None
+            values[(record, fld)] = np.array([float(v) for v in rows[:, j]])
+    B, n, m = rows.shape[0], len(bodies), len(inputs)
+    diag = mass_diagonal(model)
+    M = np.zeros((B, n, n))
+    for i in range(n):
+        M[:, i, i] = diag[i]
+    for b in model.bodies:  # a 1-D model: one DOF per body, in order
+        if (b.name, "mass_kg") in values:
+            M[:, bi[b.name], bi[b.name]] = values[(b.name, "mass_kg")]
+    K, C = np.zeros((B, n, n)), np.zeros((B, n, n))
+    K0, C0 = np.zeros((B, n, m)), np.zeros((B, n, m))
+    for ln in model.links:  # wheelvib.model.assembly._assemble_1d over the rows
+        k = values.get((ln.name, "stiffness_n_per_m"), ln.stiffness_n_per_m)
+        c = values.get((ln.name, "damping_n_s_per_m"), ln.damping_n_s_per_m)
+        a, b = ln.a, ln.b
+        if a in ii:
+            a, b = b, a
+        i = bi[a]
+        K[:, i, i] += k
+        C[:, i, i] += c
+        if b in bi:
+            j = bi[b]
+            K[:, j, j] += k
+            C[:, j, j] += c
+            K[:, i, j] -= k
+            K[:, j, i] -= k
+            C[:, i, j] -= c
+            C[:, j, i] -= c
+        else:
+            p = ii[b]
+            K0[:, i, p] += k
+            C0[:, i, p] += c
+    try:
+        np.linalg.cholesky(K)  # assemble's check, every row at once
+    except np.linalg.LinAlgError:
+        return None  # assembled row by row, whose error names the problem
+    out = [SystemMatrices(M[r], C[r], K[r], K0[r], C0[r], bodies, inputs) for r in range(B)]
+    first = assemble(model.with_parameters(expand_values(dict(zip(names, map(float, rows[0]),
+                                                                  strict=True)))))  # fmt: skip
+    same = all(
+        np.array_equal(getattr(first, f), getattr(out[0], f))
+        for f in ("mass", "damping", "stiffness", "input_stiffness", "input_damping")
+    )
+    return out if same and first.body_names == bodies else None
+
+
+def _batch_time_outputs(
+    models: Sequence[Model],
+    outputs: Sequence[str],
+    ctx,
+    systems: Sequence[SystemMatrices] | None = None,
+) -> np.ndarray:
     """The ride outputs of ``models`` from one batch kernel call over the shared road (each
     row equals ``ctx.ride.ride(model)``: same time step, start, road; tested to 1e-6); the
-    other outputs one model at a time."""
+    other outputs one model at a time. ``systems``: the rows' assembled matrices, if held
+    (:func:`row_systems`; then ``models`` need only hold the first row's model, unless
+    outputs other than the ride's are asked for)."""
     # the prepared ride of the first row: its road's chunks are built once per worker and
     # shared by every chunk of rows it evaluates (TimeRideSpec.plan, RidePlan.road_chunks)
     chunks = ctx.ride.plan(models[0]).road_chunks()
@@ -345,9 +429,13 @@ def _batch_time_outputs(models: Sequence[Model], outputs: Sequence[str], ctx) ->
     # only the bodies of the weighted outputs are weighted in the kernel
     weighted = sorted({b for _, b, sfx in wanted if sfx != "rms_acceleration"})
     batch = batch_ride_metrics(
-        list(models), chunks, weighting=ctx.weighting, x0="static", bodies=weighted
+        list(models) if systems is None else list(systems),
+        chunks,
+        weighting=ctx.weighting,
+        x0="static",
+        bodies=weighted,
     )
-    res = np.empty((len(models), len(outputs)))
+    res = np.empty((batch.a_w_m_s2.shape[0], len(outputs)))
     for j, body, suffix in wanted:
         res[:, j] = getattr(batch, field[suffix])[:, batch.body_names.index(body)]
     if rest:
@@ -356,6 +444,19 @@ def _batch_time_outputs(models: Sequence[Model], outputs: Sequence[str], ctx) ->
             out = evaluate_outputs(m, other, ctx)
             res[i, rest] = [out[o] for o in other]
     return res
+
+
+def _ride_outputs_only(outputs: Sequence[str], model: Model) -> bool:
+    """Every output is a ride metric of a body that the batch kernel computes
+    (:func:`_batch_time_outputs`: ``<body>_a_w``, ``_vdv``, ``_mtvv``, ``_rms_acceleration``)."""
+    names = set(model.body_names)
+    for o in outputs:
+        for suffix in ("_rms_acceleration", "_a_w", "_vdv", "_mtvv"):
+            if o.endswith(suffix) and o[: -len(suffix)] in names:
+                break
+        else:
+            return False
+    return True
 
 
 @functools.lru_cache(maxsize=4)
@@ -396,12 +497,17 @@ def evaluate_chunk(
     On the time route the rows of a linear model are stepped together in one batch kernel
     call when the swept parameters leave the road unchanged (:func:`_batchable`)."""
     model = _sweep_model(model_toml)
-    models = [
-        model.with_parameters(expand_values(dict(zip(names, map(float, row), strict=True))))
-        for row in rows
-    ]
-    if models and _batchable(model, names, ctx):
-        return _batch_time_outputs(models, outputs, ctx)
+
+    def row_model(row) -> Model:
+        return model.with_parameters(expand_values(dict(zip(names, map(float, row), strict=True))))
+
+    if rows.shape[0] and _batchable(model, names, ctx):
+        # the rows' matrices at once (no Model per row) when the ride's outputs are all
+        systems = row_systems(model, names, rows) if _ride_outputs_only(outputs, model) else None
+        if systems is not None:
+            return _batch_time_outputs([row_model(rows[0])], outputs, ctx, systems)
+        return _batch_time_outputs([row_model(r) for r in rows], outputs, ctx)
+    models = [row_model(row) for row in rows]
     res = np.empty((rows.shape[0], len(outputs)))
     for i, m in enumerate(models):
         out = evaluate_outputs(m, outputs, ctx)
