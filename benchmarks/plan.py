@@ -52,6 +52,16 @@ def _wall(args: list[str], repeat: int = 1, **kw) -> list[float]:
     return out
 
 
+def _children_cpu_s() -> float:
+    """User + system CPU time of the waited-for child processes so far (a fresh process's
+    CPU time is the difference around it: the figure a loaded machine distorts least; a
+    worker pool's workers, grandchildren, are not in it)."""
+    import resource
+
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 # ----------------------------------------------------------------------------- calibrate
 def _earlier_predictions(model, rides, seed: int = 1):
     """The predictions as they were made before issue 24: a whole ``ride()`` per ride,
@@ -113,9 +123,10 @@ def bench_calibrate(quick: bool) -> dict:
                     "paper13_herl2014", "--out", f"{tmp}/{label}", "--json", *extra]  # fmt: skip
             if quick:  # a smoke run of the verb (CI's budget), not the target's run
                 args += QUICK_CALIBRATE
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), _children_cpu_s()
             run = subprocess.run(args, check=True, capture_output=True, text=True, env=_env())
             out[label] = time.perf_counter() - t0
+            out[label.replace("_s", "_cpu_s")] = _children_cpu_s() - c0  # this process's
             data = json.loads(run.stdout)
         preset = read_model("paper13_herl2014")
         out["max_rel_diff_to_preset"] = max(
@@ -163,10 +174,12 @@ def bench_sweep_cli(quick: bool) -> dict:
             "--sampling", "lhs", "--n", str(n), "--road", "joints:width=0.02,spacing=0.3",
             "--route", "time", "--duration", f"{duration:g}", "--output", "seat_a_w",
             "--output", "head_a_w", "--json"]  # fmt: skip
-    walls = []
+    walls, cpus = [], []
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(1 if quick else 2):
+            c0 = _children_cpu_s()
             walls += _wall([*args, "--out", f"{tmp}/s{i}"])
+            cpus.append(_children_cpu_s() - c0)
     system = assemble(default_model())
     tb, _, _ = speed._median_slope(
         lambda k: peers.numpy_textbook(peers.make_problem(system, k)),
@@ -182,6 +195,7 @@ def bench_sweep_cli(quick: bool) -> dict:
         "steps": steps,
         "wall_s": wall,
         "wall_s_repeats": walls,
+        "cpu_s_repeats": cpus,  # user + system of the sweep's process (all its threads)
         "us_per_configuration_step": per,
         "textbook_us_per_step": tb,
         "textbook_over_sweep": tb / per,
@@ -204,6 +218,11 @@ def report_lines(results: dict) -> list[str]:
                 else f" ({' '.join(c.get('cli_quick_arguments') or ['--no-loo'])}: a smoke run)"
             )  # fmt: skip
             + f" (target <= 20 s); values vs preset max rel. diff {c['max_rel_diff_to_preset']:.1e}"
+            + (
+                f"; CPU of the one-process run {c['cli_one_worker_cpu_s']:.1f} s"
+                if "cli_one_worker_cpu_s" in c
+                else ""
+            )
         )
     if "cli_start" in results:
         s = results["cli_start"]
@@ -221,7 +240,9 @@ def report_lines(results: dict) -> list[str]:
             f"--route time, from the CLI: {w['wall_s']:.2f} s = "
             f"{w['us_per_configuration_step']:.3f} us per configuration-step, "
             f"{w['textbook_over_sweep']:.0f}x the textbook loop "
-            f"({w['textbook_us_per_step']:.1f} us/step; target >= 100x)"
+            f"({w['textbook_us_per_step']:.1f} us/step; target >= 100x); CPU "
+            + ", ".join(f"{c:.2f}" for c in w.get("cpu_s_repeats", []))
+            + " s"
         )
     return lines
 
