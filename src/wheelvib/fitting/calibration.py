@@ -849,11 +849,14 @@ def calibrate(
             "determine them all (see not_identified)"
         )
     start = [model.get_parameter(s.targets[0]) for s in specs]
-    initial = predict_rides(model, rides, seed=seed, dt_s=dt_s)
-    fit = _fit_on(model, rides, specs, start, seed, dt_s, max_evaluations)
+    # one set of plans for the initial predictions, the fit and the calibrated predictions
+    # (the same numbers as fresh plans: a plan's inputs are those of its model; its road
+    # inputs are then built once and shared where the wheels and unevenness are unchanged)
+    plans = ride_plans(model, rides, seed=seed, dt_s=dt_s)
+    initial = predict_planned(plans, rides)
+    fit = _fit_on(model, rides, specs, start, seed, dt_s, max_evaluations, plans=plans)
     values = fit.value_map()
-    calibrated_base = model.with_parameters(expand_values(values))
-    predicted = predict_rides(calibrated_base, rides, seed=seed, dt_s=dt_s)
+    predicted = predict_planned([p.with_parameters(expand_values(values)) for p in plans], rides)
     loo: tuple[LeaveOneOut, ...] = ()
     if leave_one_out and len(rides) > 1:
         loo = _leave_one_out(
