@@ -75,9 +75,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         type=int,
         default=None,
         metavar="N",
-        help="worker processes for the independent fits (one per contact law, one per "
-        "leave-one-out refit); default: the machine's cores when the rides are long enough, "
-        "1: all in this process. The calibrated values do not depend on it",
+        help="processes for the independent fits (one per contact law, one per "
+        "leave-one-out refit): this one and N - 1 workers; default: the machine's cores when "
+        "the rides are long enough, 1: all in this process. The calibrated values do not "
+        "depend on it",
     )
     p.add_argument(
         "--out",
