@@ -190,9 +190,22 @@ def bench_sweep_cli(quick: bool) -> dict:
     steps = int(round(duration / 1e-3)) + 1
     wall = min(walls)
     per = wall / (n * steps) * 1e6
+    # the steps the sweep computes: over joints the ride's default step is shorter than 1 ms
+    # (ride_time_step: 40 samples across a 20 mm joint at 1 m/s, 0.5 ms), so each
+    # configuration takes 20,001 steps, not the 10,001 of a 1 ms step counted above
+    from wheelvib.ride import plan_ride
+
+    plan = plan_ride(default_model(), "joints:width=0.02,spacing=0.3", 1.0, duration,
+                     route="time", summary_only=True)  # fmt: skip
+    computed = int(round(duration / plan.dt_s)) + 1
+    per_computed = wall / (n * computed) * 1e6
     return {
         "n_config": n,
         "steps": steps,
+        "dt_s": plan.dt_s,
+        "steps_computed": computed,
+        "us_per_computed_configuration_step": per_computed,
+        "textbook_over_sweep_computed_steps": tb / per_computed,
         "wall_s": wall,
         "wall_s_repeats": walls,
         "cpu_s_repeats": cpus,  # user + system of the sweep's process (all its threads)
@@ -240,7 +253,10 @@ def report_lines(results: dict) -> list[str]:
             f"--route time, from the CLI: {w['wall_s']:.2f} s = "
             f"{w['us_per_configuration_step']:.3f} us per configuration-step, "
             f"{w['textbook_over_sweep']:.0f}x the textbook loop "
-            f"({w['textbook_us_per_step']:.1f} us/step; target >= 100x); CPU "
+            f"({w['textbook_us_per_step']:.1f} us/step; target >= 100x); counting the "
+            f"{w['steps_computed']} steps of dt = {w['dt_s'] * 1e3:g} ms each configuration "
+            f"computes: {w['us_per_computed_configuration_step']:.3f} us, "
+            f"{w['textbook_over_sweep_computed_steps']:.0f}x; CPU "
             + ", ".join(f"{c:.2f}" for c in w.get("cpu_s_repeats", []))
             + " s"
         )
