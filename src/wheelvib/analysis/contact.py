@@ -116,6 +116,7 @@ import scipy.linalg
 from wheelvib.analysis.contact_law import (
     N_STATS,
     contact_correction,
+    contact_settle,
     contact_statistics_update,
     contact_step,
     element_values,
@@ -648,10 +649,14 @@ def _contact_loop(
         predict(c, x, v, a, xt, vt, an)
         solve(PuT, PsT, PrT, c, U, U2, k, xt, vt, r, an)
         correct(c, x, v, xt, vt, an)
-        contact_step(
+        if contact_step(
             c, x, v, an, U, U2, k, el_int, el_num, McT, Dm, active, g, w, diag, nact,
             work_f, work_i,
-        )  # fmt: skip
+        ):  # fmt: skip
+            contact_settle(
+                c, x, v, an, U, U2, k, el_int, el_num, McT, Dm, active, g, w, diag, nact,
+                work_f, work_i,
+            )  # fmt: skip
         finish(c, a, r, an)
         _write_sample(k, x, v, a, r, hht, sel, X, V, Acc, direct)
         record_sample(k, False, x, U, active, w, el_int, el_num, stats, prev, Fe)

@@ -38,6 +38,7 @@ __all__ = [
     "EL_UPPER",
     "N_STATS",
     "contact_correction",
+    "contact_settle",
     "contact_statistics_update",
     "contact_step",
     "element_force",
@@ -50,6 +51,7 @@ __all__ = [
     "law_value",
     "law_w",
     "record_sample",
+    "record_statistics",
     "resolve",
     "total_compression",
 ]
@@ -79,16 +81,14 @@ def law_w(sign, stiffness, damping, offset, d, dd):  # pragma: no cover - compil
 def engaged_w(corrected, we):  # pragma: no cover - compiled
     """The unilateral condition: the element's law is applied (``corrected`` != 0) and its
     correction max(0, w_e) is not zero (an airborne tyre, an engaged stop)."""
-    return corrected != 0.0 and we > 0.0
+    return (corrected != 0.0) & (we > 0.0)  # ``&``: no branch (module note above law_w)
 
 
 @njit_inline
 def flagged_w(corrected, we, act):  # pragma: no cover - compiled
     """The sample counts for the element's statistics: its correction active (``act``) for
     a corrected element, tension (w_e > 0) for a monitored tyre."""
-    if corrected != 0.0:
-        return act != 0
-    return we > 0.0
+    return ((corrected != 0.0) & (act != 0)) | ((corrected == 0.0) & (we > 0.0))  # no branch
 
 
 @njit_inline
@@ -152,25 +152,27 @@ def total_compression(x, U, k, el_int, el_num, e):  # pragma: no cover - compile
 def element_values(x, v, U, U2, k, el_int, el_num, w):  # pragma: no cover - compiled
     """w_e of every element at state (x, v), inputs U[k], U2[k]; True when a corrected
     element has w_e > 0 (the step needs a correction). The element's ends are read here
-    and the scalar law called (the note above :func:`law_w`)."""
+    and the scalar law called (the note above :func:`law_w`).
+
+    No branch (an ``if`` in this inlined helper would leave reference counts in every
+    step): the lower end is read both as a body (x[j], EL_LOWER = -1 for an input element
+    reads the last lane) and as an input (U[k, p], EL_INPUT = -1 for a body element reads
+    the last input), and blended with fb = 1 (body) or 0 (input): fb y_body + (1 - fb)
+    y_input is exactly the selected value for finite values (up to the sign of a zero)."""
     need = False
     for e in range(el_int.shape[0]):
         i = el_int[e, EL_UPPER]
         j = el_int[e, EL_LOWER]
-        if j >= 0:
-            d = x[j] - x[i]
-            dd = v[j] - v[i]
-        else:
-            p = el_int[e, EL_INPUT]
-            d = U[k, p] - x[i]
-            dd = U2[k, p] - v[i]
+        p = el_int[e, EL_INPUT]
+        fb = 1.0 * (j >= 0)  # no branch: the blend below (docstring)
+        d = fb * (x[j] - x[i]) + (1.0 - fb) * (U[k, p] - x[i])
+        dd = fb * (v[j] - v[i]) + (1.0 - fb) * (U2[k, p] - v[i])
         we = law_w(
             el_num[e, EL_SIGN], el_num[e, EL_STIFFNESS], el_num[e, EL_DAMPING],
             el_num[e, EL_OFFSET], d, dd,
         )  # fmt: skip
         w[e] = we
-        if engaged_w(el_num[e, EL_CORRECTED], we):
-            need = True
+        need = need | engaged_w(el_num[e, EL_CORRECTED], we)
     return need
 
 
@@ -364,32 +366,40 @@ def resolve(
     return m if settled else -1 - m
 
 
-def record_sample(k, first, x, U, active, w, el_int, el_num, stats, prev, Fe):  # pragma: no cover
-    """Accumulate sample k into the per-element statistics (and the force history).
+def record_statistics(k, first, x, U, active, w, el_int, el_num, stats, prev):  # pragma: no cover
+    """Accumulate sample k into the per-element statistics, without a branch (what the
+    fused loop calls every step; :func:`record_sample` adds the force history).
 
     stats[e] = [flagged samples, switch-ons, max w, min w, max compression, min compression]
     (flagged: the correction active for a corrected element, w > 0, i.e. tension, for a
     monitored one); the forces follow from w (:meth:`ContactElements.forces` is monotone in
     w), so the extremes of w give the force extremes (:func:`_statistics`). The total
-    compression is el_num[e, 4] + (x_lower or U[k, p]) - x_upper.
+    compression is el_num[e, 4] + (x_lower or U[k, p]) - x_upper (the lower end blended as
+    in :func:`element_values`). The counts add 1.0 or 0.0 (exact).
     """
+    later = not first
     for e in range(el_num.shape[0]):
         we = w[e]
-        if flagged_w(el_num[e, EL_CORRECTED], we, active[e]):
-            stats[e, 0] += 1.0
-            if prev[e] == 0 and not first:
-                stats[e, 1] += 1.0
-            prev[e] = 1
-        else:
-            prev[e] = 0
+        fl = flagged_w(el_num[e, EL_CORRECTED], we, active[e])
+        stats[e, 0] += 1.0 * fl
+        stats[e, 1] += 1.0 * (fl & (prev[e] == 0) & later)
+        prev[e] = 1 * fl
         i = el_int[e, EL_UPPER]
         j = el_int[e, EL_LOWER]
-        lower = x[j] if j >= 0 else U[k, el_int[e, EL_INPUT]]
+        p = el_int[e, EL_INPUT]
+        fb = 1.0 * (j >= 0)
+        lower = fb * x[j] + (1.0 - fb) * U[k, p]
         ce = el_num[e, EL_STATIC] + (lower - x[i])  # the total compression
         stats[e, 2] = max(stats[e, 2], we)
         stats[e, 3] = min(stats[e, 3], we)
         stats[e, 4] = max(stats[e, 4], ce)
         stats[e, 5] = min(stats[e, 5], ce)
+
+
+def record_sample(k, first, x, U, active, w, el_int, el_num, stats, prev, Fe):  # pragma: no cover
+    """:func:`record_statistics` of sample k and, when ``Fe`` (N or 0, ne) has rows, the
+    element forces of sample k into Fe[k]."""
+    record_statistics(k, first, x, U, active, w, el_int, el_num, stats, prev)
     if Fe.shape[0] > 0:
         for e in range(el_num.shape[0]):
             Fe[k, e] = force_w(el_num[e, EL_SIGN], el_num[e, EL_CORRECTED], w[e])
@@ -398,17 +408,35 @@ def record_sample(k, first, x, U, active, w, el_int, el_num, stats, prev, Fe):  
 def contact_step(
     c, x, v, an, U, U2, k, el_int, el_num, McT, Dm, active, g, w, diag, nact, work_f, work_i
 ):  # pragma: no cover - compiled
-    """The contact correction of one step, between :func:`wheelvib.analysis.step.correct`
+    """The contact law's part of one step, between :func:`wheelvib.analysis.step.correct`
     and :func:`~wheelvib.analysis.step.finish`: w of every element at the linear
-    prediction (x, v) of sample k; where some corrected element is engaged, the step's
-    complementarity problem (:func:`resolve`) corrects x, v and ``an`` in place. While no
-    element is engaged the step is the linear one plus the evaluation of w (no element:
-    nothing at all). ``diag`` = [unsettled steps, corrected steps] is counted; ``nact``
-    (1,) int64 says whether the previous step had an active correction."""
+    prediction (x, v) of sample k (:func:`element_values`). Returns True when a corrected
+    element is engaged or the previous step had an active correction (``nact`` (1,)
+    int64): then the caller calls :func:`contact_settle` with the same arguments, which
+    solves the step's complementarity problem (:func:`resolve`, correcting x, v and ``an``
+    in place) or releases the correction. While no element is engaged the step is the
+    linear one plus the evaluation of w (no element: nothing).
+
+    No ``if`` here: this helper is inlined into the step loops, and a branch in it would
+    leave reference counts of its array arguments in every step; the rare branch is the
+    caller's, on the returned flag."""
+    need = element_values(x, v, U, U2, k, el_int, el_num, w)
+    return need | (nact[0] != 0)
+
+
+def contact_settle(
+    c, x, v, an, U, U2, k, el_int, el_num, McT, Dm, active, g, w, diag, nact, work_f, work_i
+):  # pragma: no cover - compiled
+    """The rare part of the contact step (:func:`contact_step` returned True): where a
+    corrected element is engaged (``w`` at the linear prediction), :func:`resolve`
+    corrects x, v and ``an``, and ``diag`` = [unsettled steps, corrected steps] is
+    counted; otherwise the previous step's correction is released (g = 0, no element
+    active). A call, not inlined: it runs only while a correction acts or ends."""
     ne = el_int.shape[0]
-    if ne == 0:
-        return
-    if element_values(x, v, U, U2, k, el_int, el_num, w):
+    need = False
+    for e in range(ne):
+        need = need | engaged_w(el_num[e, EL_CORRECTED], w[e])
+    if need:
         res = resolve(
             x, v, an, U, U2, k, el_int, el_num, McT, Dm,
             c[STEP_BX], c[STEP_GV], c[STEP_ONEP], active, g, w, work_f, work_i,
@@ -417,7 +445,7 @@ def contact_step(
         if res < 0:
             diag[0] += 1.0
         nact[0] = 1 if res != 0 else 0
-    elif nact[0] != 0:
+    else:
         for e in range(ne):
             g[e] = 0.0
             active[e] = 0
@@ -425,9 +453,11 @@ def contact_step(
 
 
 element_values = njit_inline(element_values)
+record_statistics = njit_inline(record_statistics)
 record_sample = njit_inline(record_sample)
 contact_statistics_update = njit_contract(getattr(record_sample, "py_func", record_sample))
 _solve_small = njit_inline(_solve_small)
 resolve = njit_contract(resolve)  # a call: the rare in-contact path stays out of the step loop
 contact_step = njit_inline(contact_step)
+contact_settle = njit_contract(contact_settle)
 contact_correction = njit_contract(_contact_correction)
