@@ -65,7 +65,12 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from wheelvib.analysis.contact_law import contact_step, element_values, record_sample
+from wheelvib.analysis.contact_law import (
+    contact_settle,
+    contact_step,
+    element_values,
+    record_statistics,
+)
 from wheelvib.analysis.fast import (
     NUMBA_AVAILABLE,
     NewmarkKernel,
@@ -79,7 +84,7 @@ from wheelvib.analysis.timestep import check_time_step
 from wheelvib.comfort.weighting import min_record_rate_hz, min_sample_rate_hz, weighting_sos
 from wheelvib.errors import InputDataError, ParameterError
 from wheelvib.excitation.base import WheelInputs
-from wheelvib.jit import njit_contract, warn_fallback
+from wheelvib.jit import njit_contract, njit_inline, warn_fallback
 from wheelvib.model.assembly import SystemMatrices
 from wheelvib.model.topology import Model
 
@@ -120,6 +125,86 @@ N_IST = 4
 
 
 # ----------------------------------------------------------------------------- kernels
+# The per-sample reductions, four lanes at a time (npad is a multiple of step.BLOCK = 16).
+# Each helper reads every value it needs into scalars before it writes anything, holds no
+# ``if`` (module step, "Why the step was slow": a branch in an inlined helper taking arrays
+# leaves reference counts in every step) and runs a loop of fixed length: the SLP
+# vectoriser packs the four lanes, without the runtime alias checks and scalar remainders
+# of a loop over npad. Per lane the operations and their order are those of the loops they
+# replace (bit for bit the same values).
+@njit_inline
+def _section1(xc, z1, z2, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
+    """One second-order section, direct form II transposed as ``scipy.signal.sosfilt``:
+    (y, new z1, new z2) of input xc and state (z1, z2)."""
+    y = b0 * xc + z1
+    return y, b1 * xc - a1 * y + z2, b2 * xc - a2 * y
+
+
+@njit_inline
+def _moments1(y, b2, b4, pk, win, old):  # pragma: no cover - compiled
+    """a_w^2 and a_w^4 block sums, peak |a_w| and the running window sum (with the square
+    ``old`` leaving the window) after the weighted value y; also returns y^2."""
+    sq = y * y
+    return b2 + sq, b4 + sq * sq, max(pk, abs(y)), win + (sq - old), sq
+
+
+@njit_inline
+def _weigh4(out, sos, z1, z2, ring, pos, wb2, wb4, wpk, wwin, i):  # pragma: no cover
+    """Lanes i .. i + 3 of one sample: the weighting sections (``sos``, states ``z1``,
+    ``z2`` (n_sec, npad)) on out[i:i+4], then a_w^2, a_w^4, peak |a_w| and the running
+    window sum into ``wb2``, ``wb4``, ``wpk``, ``wwin``, the squares into ring[pos]."""
+    y0, y1, y2, y3 = out[i], out[i + 1], out[i + 2], out[i + 3]
+    for s in range(sos.shape[0]):
+        b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
+        p0, p1, p2, p3 = z1[s, i], z1[s, i + 1], z1[s, i + 2], z1[s, i + 3]
+        q0, q1, q2, q3 = z2[s, i], z2[s, i + 1], z2[s, i + 2], z2[s, i + 3]
+        y0, p0, q0 = _section1(y0, p0, q0, b0, b1, b2, a1, a2)
+        y1, p1, q1 = _section1(y1, p1, q1, b0, b1, b2, a1, a2)
+        y2, p2, q2 = _section1(y2, p2, q2, b0, b1, b2, a1, a2)
+        y3, p3, q3 = _section1(y3, p3, q3, b0, b1, b2, a1, a2)
+        z1[s, i], z1[s, i + 1], z1[s, i + 2], z1[s, i + 3] = p0, p1, p2, p3
+        z2[s, i], z2[s, i + 1], z2[s, i + 2], z2[s, i + 3] = q0, q1, q2, q3
+    r0, r1, r2, r3 = ring[pos, i], ring[pos, i + 1], ring[pos, i + 2], ring[pos, i + 3]
+    c0 = _moments1(y0, wb2[i], wb4[i], wpk[i], wwin[i], r0)
+    c1 = _moments1(y1, wb2[i + 1], wb4[i + 1], wpk[i + 1], wwin[i + 1], r1)
+    c2 = _moments1(y2, wb2[i + 2], wb4[i + 2], wpk[i + 2], wwin[i + 2], r2)
+    c3 = _moments1(y3, wb2[i + 3], wb4[i + 3], wpk[i + 3], wwin[i + 3], r3)
+    wb2[i], wb2[i + 1], wb2[i + 2], wb2[i + 3] = c0[0], c1[0], c2[0], c3[0]
+    wb4[i], wb4[i + 1], wb4[i + 2], wb4[i + 3] = c0[1], c1[1], c2[1], c3[1]
+    wpk[i], wpk[i + 1], wpk[i + 2], wpk[i + 3] = c0[2], c1[2], c2[2], c3[2]
+    wwin[i], wwin[i + 1], wwin[i + 2], wwin[i + 3] = c0[3], c1[3], c2[3], c3[3]
+    ring[pos, i], ring[pos, i + 1], ring[pos, i + 2], ring[pos, i + 3] = c0[4], c1[4], c2[4], c3[4]
+
+
+@njit_inline
+def _stat1(xi, yi, xp, x2, ap, a2):  # pragma: no cover - compiled
+    """Peak |x|, sum of x^2, peak |a|, sum of a^2 after the sample (x, a) = (xi, yi)."""
+    return max(xp, abs(xi)), x2 + xi * xi, max(ap, abs(yi)), a2 + yi * yi
+
+
+@njit_inline
+def _stat4(x, out, xpk, xb2, apk, ab2, i):  # pragma: no cover - compiled
+    """:func:`_stat1` of lanes i .. i + 3 into ``xpk``, ``xb2``, ``apk``, ``ab2``."""
+    c0 = _stat1(x[i], out[i], xpk[i], xb2[i], apk[i], ab2[i])
+    c1 = _stat1(x[i + 1], out[i + 1], xpk[i + 1], xb2[i + 1], apk[i + 1], ab2[i + 1])
+    c2 = _stat1(x[i + 2], out[i + 2], xpk[i + 2], xb2[i + 2], apk[i + 2], ab2[i + 2])
+    c3 = _stat1(x[i + 3], out[i + 3], xpk[i + 3], xb2[i + 3], apk[i + 3], ab2[i + 3])
+    xpk[i], xpk[i + 1], xpk[i + 2], xpk[i + 3] = c0[0], c1[0], c2[0], c3[0]
+    xb2[i], xb2[i + 1], xb2[i + 2], xb2[i + 3] = c0[1], c1[1], c2[1], c3[1]
+    apk[i], apk[i + 1], apk[i + 2], apk[i + 3] = c0[2], c1[2], c2[2], c3[2]
+    ab2[i], ab2[i + 1], ab2[i + 2], ab2[i + 3] = c0[3], c1[3], c2[3], c3[3]
+
+
+@njit_inline
+def _max4(wmax, wwin, i):  # pragma: no cover - compiled
+    """wmax[i:i+4] = max(wmax, wwin) lane by lane."""
+    m0 = max(wmax[i], wwin[i])
+    m1 = max(wmax[i + 1], wwin[i + 1])
+    m2 = max(wmax[i + 2], wwin[i + 2])
+    m3 = max(wmax[i + 3], wwin[i + 3])
+    wmax[i], wmax[i + 1], wmax[i + 2], wmax[i + 3] = m0, m1, m2, m3
+
+
 def _fused_core(
     PuT, PsT, PrT, c, U, U2, start, x, v, a, r, sos, zf, ring, acc, ist, stat_from,
     Aout, el_int, el_num, McT, Dm, active, g, w, stats, prev, diag,
@@ -160,17 +245,16 @@ def _fused_core(
     xt = np.zeros(npad)
     vt = np.zeros(npad)
     an = np.zeros(npad)
-    wv = np.zeros(npad)
+    nq = npad // 4  # groups of four lanes (npad is a multiple of step.BLOCK = 16)
     work_f = np.zeros(ne * (2 * ne + 3))
     work_i = np.zeros(ne + 1, dtype=np.int64)
     nact = np.zeros(1, dtype=np.int64)
-    no_force = np.zeros((0, ne))
     for e in range(ne):
         if active[e] != 0:
             nact[0] = 1
     if ne > 0 and start == 1:
         element_values(x, v, U, U2, 0, el_int, el_num, w)
-        record_sample(0, True, x, U, active, w, el_int, el_num, stats, prev, no_force)
+        record_statistics(0, True, x, U, active, w, el_int, el_num, stats, prev)
     # working copies of the reductions and the filter state (separate arrays, which the
     # compiler can keep apart from the step's arrays); written back at the end
     z1 = np.empty((nsec, npad))
@@ -195,48 +279,31 @@ def _fused_core(
             solve(PuT, PsT, PrT, c, U, U2, k, xt, vt, r, an)
             correct(c, x, v, xt, vt, an)
             if ne > 0:
-                contact_step(
+                if contact_step(
                     c, x, v, an, U, U2, k, el_int, el_num, McT, Dm, active, g, w, diag,
                     nact, work_f, work_i,
-                )  # fmt: skip
+                ):  # fmt: skip
+                    contact_settle(
+                        c, x, v, an, U, U2, k, el_int, el_num, McT, Dm, active, g, w, diag,
+                        nact, work_f, work_i,
+                    )  # fmt: skip
             finish(c, a, r, an)
             if ne > 0:
-                record_sample(k, False, x, U, active, w, el_int, el_num, stats, prev, no_force)
+                record_statistics(k, False, x, U, active, w, el_int, el_num, stats, prev)
         if wa:
             for i in range(q):
                 Aout[k, i] = out[i]
         # ---- sample k: peak and sum of squares of x and a
         if k >= stat_from:
-            for i in range(npad):
-                xi = x[i]
-                yi = out[i]
-                x_peak[i] = max(x_peak[i], abs(xi))
-                x_blk2[i] += xi * xi
-                a_peak[i] = max(a_peak[i], abs(yi))
-                a_blk2[i] += yi * yi
+            for i4 in range(nq):
+                _stat4(x, out, x_peak, x_blk2, a_peak, a_blk2, 4 * i4)
             ist[I_STAT] += 1
         if nsec > 0:
-            # ---- frequency weighting, direct form II transposed as scipy.signal.sosfilt
-            for i in range(npad):
-                wv[i] = out[i]
-            for s in range(nsec):
-                b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
-                for i in range(npad):
-                    xc = wv[i]
-                    y = b0 * xc + z1[s, i]
-                    z1[s, i] = b1 * xc - a1 * y + z2[s, i]
-                    z2[s, i] = b2 * xc - a2 * y
-                    wv[i] = y
-            # ---- a_w^2, a_w^4, peak |a_w|, running window sum of a_w^2
+            # ---- frequency weighting, direct form II transposed as scipy.signal.sosfilt,
+            # ---- then a_w^2, a_w^4, peak |a_w|, running window sum of a_w^2
             pos = ist[I_POS]
-            for i in range(npad):
-                y = wv[i]
-                sq = y * y
-                w_blk2[i] += sq
-                w_blk4[i] += sq * sq
-                w_peak[i] = max(w_peak[i], abs(y))
-                w_win[i] += sq - ring[pos, i]
-                ring[pos, i] = sq
+            for i4 in range(nq):
+                _weigh4(out, sos, z1, z2, ring, pos, w_blk2, w_blk4, w_peak, w_win, 4 * i4)
             pos += 1
             if pos == m:
                 # a fresh sum of the window every m samples: no drift of the running update
@@ -249,8 +316,8 @@ def _fused_core(
             ist[I_POS] = pos
             ist[I_SEEN] += 1
             if ist[I_SEEN] >= m:
-                for i in range(npad):
-                    w_max[i] = max(w_max[i], w_win[i])
+                for i4 in range(nq):
+                    _max4(w_max, w_win, 4 * i4)
         ist[I_BLOCK] += 1
         if (ist[I_BLOCK] & (TINY_EVERY - 1)) == 0:
             # values below TINY are set to zero: a response decaying on a flat road would
