@@ -37,6 +37,7 @@ __all__ = [
     "EL_STIFFNESS",
     "EL_UPPER",
     "N_STATS",
+    "DEFER_SAMPLES",
     "contact_correction",
     "contact_settle",
     "contact_statistics_update",
@@ -50,6 +51,8 @@ __all__ = [
     "force_w",
     "law_value",
     "law_w",
+    "record_defer",
+    "record_flush",
     "record_sample",
     "record_statistics",
     "resolve",
@@ -396,6 +399,48 @@ def record_statistics(k, first, x, U, active, w, el_int, el_num, stats, prev):  
         stats[e, 5] = min(stats[e, 5], ce)
 
 
+#: Samples whose element values :func:`record_defer` keeps before :func:`record_flush`
+#: adds them to the statistics.
+DEFER_SAMPLES = 256
+
+
+def record_defer(kb, k, x, U, active, w, el_int, el_num, buf):  # pragma: no cover - compiled
+    """Keep what :func:`record_statistics` reads of sample k in row ``kb`` of ``buf``
+    (DEFER_SAMPLES, 3 ne): per element w_e, the total compression and the flag (1.0 /
+    0.0), stores only (no read-modify-write of the statistics in the step), no branch;
+    :func:`record_flush` then adds the rows in sample order with the operations of
+    :func:`record_statistics` (the same statistics, bit for bit)."""
+    for e in range(el_num.shape[0]):
+        we = w[e]
+        i = el_int[e, EL_UPPER]
+        j = el_int[e, EL_LOWER]
+        p = el_int[e, EL_INPUT]
+        fb = 1.0 * (j >= 0)
+        lower = fb * x[j] + (1.0 - fb) * U[k, p]
+        buf[kb, 3 * e] = we
+        buf[kb, 3 * e + 1] = el_num[e, EL_STATIC] + (lower - x[i])  # the total compression
+        buf[kb, 3 * e + 2] = 1.0 * flagged_w(el_num[e, EL_CORRECTED], we, active[e])
+
+
+def record_flush(nb, buf, stats, prev):  # pragma: no cover - compiled
+    """Add rows 0 .. nb - 1 of ``buf`` (:func:`record_defer`; samples after the first of
+    the record) to ``stats`` and ``prev`` as :func:`record_statistics` would have, one
+    sample after the other."""
+    ne = stats.shape[0]
+    for kb in range(nb):
+        for e in range(ne):
+            we = buf[kb, 3 * e]
+            ce = buf[kb, 3 * e + 1]
+            fl = buf[kb, 3 * e + 2] != 0.0
+            stats[e, 0] += 1.0 * fl
+            stats[e, 1] += 1.0 * (fl & (prev[e] == 0))
+            prev[e] = 1 * fl
+            stats[e, 2] = max(stats[e, 2], we)
+            stats[e, 3] = min(stats[e, 3], we)
+            stats[e, 4] = max(stats[e, 4], ce)
+            stats[e, 5] = min(stats[e, 5], ce)
+
+
 def record_sample(k, first, x, U, active, w, el_int, el_num, stats, prev, Fe):  # pragma: no cover
     """:func:`record_statistics` of sample k and, when ``Fe`` (N or 0, ne) has rows, the
     element forces of sample k into Fe[k]."""
@@ -454,6 +499,8 @@ def contact_settle(
 
 element_values = njit_inline(element_values)
 record_statistics = njit_inline(record_statistics)
+record_defer = njit_inline(record_defer)
+record_flush = njit_inline(record_flush)
 record_sample = njit_inline(record_sample)
 contact_statistics_update = njit_contract(getattr(record_sample, "py_func", record_sample))
 _solve_small = njit_inline(_solve_small)

@@ -46,10 +46,15 @@ correct -> finish. With contact elements (:class:`FusedStream` ``contact=``, e.g
 :meth:`wheelvib.analysis.contact.ContactStream.fused`, which
 :func:`wheelvib.analysis.contact.simulate_contact_stream` uses whenever its consumers allow
 the fused path) the unilateral-contact and cushion-bottoming correction
-(:func:`wheelvib.analysis.contact_law.contact_step`, a function of the corrected x, v, the
-input sample and the new acceleration ``an``, modifying them in place) runs between the
-corrector and the finish, exactly as in :func:`wheelvib.analysis.contact._contact_loop`, and
-the contact statistics are accumulated per sample. While no contact force acts the
+(:func:`wheelvib.analysis.contact_law.contact_step`, which evaluates the law at the
+corrected x, v and the input sample and says whether a correction acts or ends; then
+:func:`~wheelvib.analysis.contact_law.contact_settle` modifies x, v and the new acceleration
+``an`` in place) runs between the corrector and the finish, exactly as in
+:func:`wheelvib.analysis.contact._contact_loop`. The contact statistics of each sample are
+kept (:func:`~wheelvib.analysis.contact_law.record_defer`: stores only) and added to the
+statistics every :data:`~wheelvib.analysis.contact_law.DEFER_SAMPLES` samples and at the end
+of the chunk (:func:`~wheelvib.analysis.contact_law.record_flush`, in sample order: the same
+statistics bit for bit as accumulating them every sample, which cost 0.09 us a step). While no contact force acts the
 correction leaves the step unchanged. The kernel can also write the acceleration of every
 sample (``Aout``), which the streamed spectra of a ride
 (:class:`wheelvib.analysis.streaming.WelchConsumer`) take, so a ride with spectra stays in
@@ -66,9 +71,12 @@ from typing import Any, Protocol
 import numpy as np
 
 from wheelvib.analysis.contact_law import (
+    DEFER_SAMPLES,
     contact_settle,
     contact_step,
     element_values,
+    record_defer,
+    record_flush,
     record_statistics,
 )
 from wheelvib.analysis.fast import (
@@ -230,7 +238,8 @@ def _fused_core(
     linear step); the correction (:func:`wheelvib.analysis.contact_law.contact_step`)
     runs between the corrector and the finish of the step, where the module docstring's
     contact hook stands, and the statistics (:func:`~wheelvib.analysis.contact_law.
-    record_sample`) are accumulated every sample.
+    record_defer` / ``record_flush``) are added every DEFER_SAMPLES samples and at the end
+    of the chunk.
 
     The step is :mod:`wheelvib.analysis.step` (predict, solve, correct, finish).
     """
@@ -249,6 +258,8 @@ def _fused_core(
     work_f = np.zeros(ne * (2 * ne + 3))
     work_i = np.zeros(ne + 1, dtype=np.int64)
     nact = np.zeros(1, dtype=np.int64)
+    ebuf = np.empty((DEFER_SAMPLES if ne > 0 else 0, 3 * ne))
+    kb = 0
     for e in range(ne):
         if active[e] != 0:
             nact[0] = 1
@@ -289,7 +300,12 @@ def _fused_core(
                     )  # fmt: skip
             finish(c, a, r, an)
             if ne > 0:
-                record_statistics(k, False, x, U, active, w, el_int, el_num, stats, prev)
+                # the statistics of the sample: its values kept, added every DEFER_SAMPLES
+                record_defer(kb, k, x, U, active, w, el_int, el_num, ebuf)
+                kb += 1
+                if kb == DEFER_SAMPLES:
+                    record_flush(kb, ebuf, stats, prev)
+                    kb = 0
         if wa:
             for i in range(q):
                 Aout[k, i] = out[i]
@@ -349,6 +365,8 @@ def _fused_core(
                 x_blk2[i] = 0.0
                 a_blk2[i] = 0.0
             ist[I_BLOCK] = 0
+    if kb > 0:
+        record_flush(kb, ebuf, stats, prev)
     for s in range(nsec):
         for i in range(npad):
             zf[s, 0, i] = z1[s, i]
