@@ -55,8 +55,8 @@ kept (:func:`~wheelvib.analysis.contact_law.record_defer`: stores only) and adde
 statistics every :data:`~wheelvib.analysis.contact_law.DEFER_SAMPLES` samples and at the end
 of the chunk (:func:`~wheelvib.analysis.contact_law.record_flush`, in sample order: the same
 statistics bit for bit as accumulating them every sample, which cost 0.09 us a step).
-While no contact force acts the correction leaves the step unchanged. The kernel can also write the acceleration of every
-sample (``Aout``), which the streamed spectra of a ride
+While no contact force acts the correction leaves the step unchanged. The kernel can also
+write the acceleration of every sample (``Aout``), which the streamed spectra of a ride
 (:class:`wheelvib.analysis.streaming.WelchConsumer`) take, so a ride with spectra stays in
 the fused kernel too.
 """
