@@ -76,6 +76,7 @@ from wheelvib.excitation.road_spec import (
     DEFAULT_DURATION_S,
     SPECTRAL_KINDS,
     RoadChunks,
+    RoadInputStore,
     RoadSpec,
     implausible,
     iter_road_inputs,
@@ -375,6 +376,8 @@ class _InputCache:
 
     def __init__(self) -> None:
         self._entries: list[tuple[tuple, Any, int]] = []
+        #: the in-memory inputs' parts (road, unevenness profile, per-wheel samples)
+        self.parts = RoadInputStore()
 
     def get(self, key: tuple, build):
         for k, value, _ in self._entries:
@@ -512,7 +515,8 @@ class RidePlan:
         return self._inputs.get(
             self._input_key(),
             lambda: road_inputs(m, self.spec, self.speed_m_s, self.duration_s, self.dt_s,
-                                o.seed, o.coherence, o.band_hz, layout=self.layout),
+                                o.seed, o.coherence, o.band_hz, layout=self.layout,
+                                store=self._inputs.parts),
         )  # fmt: skip
 
     def road_chunks(self) -> RoadChunks:

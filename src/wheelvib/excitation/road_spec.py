@@ -72,6 +72,7 @@ from wheelvib.excitation.wheels import (
     iter_measured_inputs,
     iter_random_road_inputs,
     measured_inputs,
+    random_road_inputs,
     measured_setup,
     wheel_layout,
 )
@@ -340,12 +341,18 @@ def road_inputs(
     band_hz=DEFAULT_BAND_HZ,
     *,
     layout: WheelLayout | None = None,
+    store: RoadInputStore | None = None,
 ) -> tuple[WheelInputs, RandomProfile | None]:
     """Per-wheel inputs of a road specification (and the random profile, if any), with the
     model's own unevenness (:class:`~wheelvib.model.topology.Unevenness`) added when it has
     one (its seed: :func:`unevenness_seed` of ``seed``; ``layout``: the model's
-    :func:`wheel_layout`, if the caller holds it, e.g. a :class:`wheelvib.ride.RidePlan`)."""
+    :func:`wheel_layout`, if the caller holds it, e.g. a :class:`wheelvib.ride.RidePlan`;
+    ``store``: a :class:`RoadInputStore` of rides of this road and speed, whose parts are
+    reused where they are the same)."""
     spec = parse_road(spec) if isinstance(spec, str) else spec
+    if store is not None:
+        return store.road_inputs(model, spec, speed_m_s, duration_s, dt_s, seed, coherence,
+                                 band_hz, layout or wheel_layout(model))  # fmt: skip
     inputs, profile = _road_only_inputs(
         model, spec, speed_m_s, duration_s, dt_s, seed, coherence, band_hz, layout
     )
@@ -366,6 +373,80 @@ def road_inputs(
         layout=layout,
     )
     return superpose_inputs(inputs, floor, _with_unevenness(inputs.description, u)), profile
+
+
+class RoadInputStore:
+    """The parts of :func:`road_inputs` that a family of rides of one road and speed share
+    (issue 24: an optimiser's trial models, :meth:`wheelvib.ride.RidePlan.with_parameters`),
+    each built once and reused where what it depends on is unchanged:
+
+    * the road's own inputs (:func:`_road_only_inputs`), per wheels and geometry;
+    * the ISO 8608 profile of the model's unevenness, per geometry, waviness and coherence,
+      at the first Gd(n0) asked for, g0: another level g is that profile's every line times
+      sqrt(g / g0) (the lines' amplitudes are sqrt(2 Gd(n_k) / L), Gd linear in Gd(n0)),
+      and so, sampled, its heights and slopes times the same factor, to round-off; at g0
+      itself the inputs are :func:`road_inputs`' bit for bit;
+    * the profile sampled under each wheel: per track, delay and footprint radius
+      (:func:`~wheelvib.excitation.wheels.random_road_inputs`' ``samples``), so a change of
+      the caster radius alone samples the rear wheels' series again not at all.
+
+    Entries are kept most recent first, at most :attr:`SIZE` of each kind and
+    :attr:`MAX_BYTES` of samples in all (tests/excitation/test_road_input_store.py).
+    """
+
+    SIZE = 8
+    MAX_BYTES = 64 * 2**20
+
+    def __init__(self) -> None:
+        self._road: dict[tuple, tuple[WheelInputs, RandomProfile | None]] = {}
+        self._profiles: dict[tuple, tuple[RandomProfile, dict]] = {}
+
+    @staticmethod
+    def _keep(entries: dict, key, value) -> None:
+        entries.pop(key, None)
+        entries[key] = value
+        while len(entries) > RoadInputStore.SIZE:
+            del entries[next(iter(entries))]
+
+    def road_inputs(self, model, spec, speed_m_s, duration_s, dt_s, seed, coherence, band_hz,
+                    layout) -> tuple[WheelInputs, RandomProfile | None]:  # fmt: skip
+        """:func:`road_inputs` of ``model`` from the stored parts (module docstring)."""
+        band = tuple(float(b) for b in band_hz)
+        key = (model.inputs, model.geometry, speed_m_s, duration_s, dt_s, seed, coherence, band)
+        got = self._road.get(key)
+        if got is None:
+            got = _road_only_inputs(model, spec, speed_m_s, duration_s, dt_s, seed, coherence,
+                                    band_hz, layout)  # fmt: skip
+        self._keep(self._road, key, got)
+        inputs, profile = got
+        u = model.unevenness
+        if u is None:
+            return inputs, profile
+        T, u_seed = float(inputs.time_s[-1]), unevenness_seed(seed)
+        pkey = (layout.wheelbase_m, layout.track_width_m, speed_m_s, T, dt_s, u_seed,
+                u.waviness, u.coherence, band)  # fmt: skip
+        floor_profile, samples = self._profiles.get(pkey) or (None, {})
+        if floor_profile is None:
+            floor_profile = iso8608_profile_for(model, None, speed_m_s, T, dt_s, u_seed,
+                                                u.gd_n0_m3, u.waviness, band_hz, u.coherence,
+                                                layout=layout)  # fmt: skip
+        self._keep(self._profiles, pkey, (floor_profile, samples))
+        g0 = floor_profile.gd_n0_m3
+        scale = None if u.gd_n0_m3 == g0 else math.sqrt(u.gd_n0_m3 / g0)
+        floor = random_road_inputs(model, floor_profile, speed_m_s, T, dt_s, layout=layout,
+                                   samples=samples, scale=scale)  # fmt: skip
+        self._trim(samples)
+        return superpose_inputs(inputs, floor, _with_unevenness(inputs.description, u)), profile
+
+    def _trim(self, samples: dict) -> None:
+        """Keep the most recently used samples (last in ``samples``) within the bounds."""
+        total, kept = 0, 0
+        for k in reversed(list(samples)):
+            size = sum(a.nbytes for a in samples[k])
+            if total + size > self.MAX_BYTES or kept >= 2 * self.SIZE:
+                del samples[k]
+            else:
+                total, kept = total + size, kept + 1
 
 
 def unevenness_seed(seed: int | None) -> int:

@@ -223,6 +223,8 @@ def random_road_inputs(
     dt_s: float,
     *,
     layout: WheelLayout | None = None,
+    samples: dict | None = None,
+    scale: float | None = None,
 ) -> WheelInputs:
     """Sample a :class:`RandomProfile` under every wheel (through its tyre's footprint,
     :func:`~wheelvib.excitation.enveloping.enveloped_profile`; point contact without radius).
@@ -234,12 +236,27 @@ def random_road_inputs(
     ----------
     layout : WheelLayout, optional
         The model's :func:`wheel_layout`, if the caller holds it (not derived again).
+    samples : dict, optional
+        A store of this profile's sampled series, keyed by (track, shift, footprint radius),
+        read where present and filled where not (issue 24: a calibration changing only the
+        caster radius samples the rear wheels' series once; the store belongs to one
+        ``profile``, speed and step).
+    scale : float, optional
+        A factor on every height and slope: the profile's lines scale as sqrt(Gd(n0)), so
+        the profile of Gd(n0) = g, sampled, is that of g0 times sqrt(g / g0) to round-off
+        (tests/excitation/test_road_input_store.py).
     """
     v, n_t, layout, exact, groups, wheel = _random_road_plan(
         model, profile, speed_m_s, duration_s, dt_s, layout
     )
     t = time_vector(duration_s, dt_s)
-    cache = {key: enveloped_profile(profile, key[2]).sample(key[1], key[0]) for key in groups}
+    store = {} if samples is None else samples
+    cache = {}
+    for key in groups:
+        got = store.pop(key, None)  # re-inserted: the store's last entries are the latest
+        if got is None:
+            got = enveloped_profile(profile, key[2]).sample(key[1], key[0])
+        store[key] = cache[key] = got
     disp = np.empty((n_t, len(layout.input_names)))
     vel = np.empty_like(disp)
     for p, (key, off) in enumerate(wheel):
@@ -247,6 +264,9 @@ def random_road_inputs(
         idx = (np.arange(n_t) + off) % profile.n_points
         disp[:, p] = h[idx]
         vel[:, p] = v * dh[idx]
+    if scale is not None:
+        disp *= scale
+        vel *= scale
     return WheelInputs(
         time_s=t,
         displacement_m=disp,
