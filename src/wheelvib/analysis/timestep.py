@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 
 from wheelvib.analysis.modal import as_system, undamped_modes
 from wheelvib.analysis.newmark import (
@@ -411,7 +412,7 @@ def ride_time_step(
             DEFAULT_RIDE_DT_S, DEFAULT_RIDE_DT_S, False, None, None,
             "default (1 ms): a smooth event",
         )  # fmt: skip
-    f_max = float(undamped_modes(model if system is None else system).natural_frequencies_hz.max())
+    f_max = highest_natural_frequency_hz(model if system is None else system)
     piece = shortest_piece_m([ev])
     limit_mode = 1.0 / (EDGE_STEPS_PER_PERIOD * f_max)
     limit_piece = piece / (EDGE_SAMPLES_PER_PIECE * speed_m_s)
@@ -438,6 +439,32 @@ def ride_time_step(
         + " (docs/contact.md)"
     )
     return RideTimeStep(dt, DEFAULT_RIDE_DT_S, False, f_max, piece, reason)
+
+
+#: :func:`highest_natural_frequency_hz` of the latest systems, by their matrices' bytes
+_F_MAX: dict[bytes, float] = {}
+
+
+def highest_natural_frequency_hz(model_or_system: Model | SystemMatrices) -> float:
+    """The highest undamped natural frequency [Hz]: ``undamped_modes(...)
+    .natural_frequencies_hz.max()`` bit for bit (the same generalised symmetric eigenproblem,
+    K phi = omega^2 M phi, seed paper eqs. 4-6, by the same LAPACK call), without the mode
+    shapes' signs and modal damping, and computed once per stiffness and mass matrices (an
+    optimiser's trial models that change only a wheel radius or the unevenness keep them;
+    issue 24, tests/analysis/test_timestep_fmax.py)."""
+    s = as_system(model_or_system)
+    key = s.stiffness.tobytes() + s.mass.tobytes()
+    f = _F_MAX.pop(key, None)
+    if f is None:
+        if s.n_bodies > 64:  # the modal analysis' own checks and messages
+            f = float(undamped_modes(s).natural_frequencies_hz.max())
+        else:
+            lam = scipy.linalg.eigh(s.stiffness, s.mass)[0]
+            f = float((np.sqrt(np.clip(lam, 0.0, None)) / (2.0 * np.pi)).max())
+    _F_MAX[key] = f
+    while len(_F_MAX) > 16:
+        del _F_MAX[next(iter(_F_MAX))]
+    return f
 
 
 @dataclass(frozen=True)
