@@ -99,7 +99,6 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-import scipy.integrate
 
 from wheelvib.comfort.weighting import (
     ResampledWeighting,
@@ -195,6 +194,8 @@ def _log_integral(name: str, f_lo: float, f_hi: float) -> float:
     n = 2 * max(int(math.ceil(decades * _TAIL_POINTS_PER_DECADE / 2)), 8) + 1  # odd
     u = np.linspace(math.log(f_lo), math.log(f_hi), n)
     f = np.exp(u)
+    import scipy.integrate  # on first use: 0.6 s of a verb's start (issue 24)
+
     return float(scipy.integrate.simpson(weighting_magnitude(name, f) ** 2 * f, x=u))
 
 

@@ -41,7 +41,8 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
-from scipy import optimize, stats
+import scipy.special
+from scipy import optimize
 
 from wheelvib._results import ResultMixin
 from wheelvib.analysis.harmonic import input_phasors, receptance
@@ -500,7 +501,9 @@ def least_squares_fit(
     else:
         cov = np.linalg.inv(J.T @ J) * s2
     se_t = np.sqrt(np.clip(np.diag(cov), 0, None))
-    tq = float(stats.t.ppf(0.975, dof))
+    # Student's t quantile: scipy.stats.t.ppf's own function (bit for bit), without
+    # importing scipy.stats (1 s of the verb's start, issue 24)
+    tq = float(scipy.special.stdtrit(dof, 0.975))
     ci_lo = np.array(
         [p.from_internal(ti - tq * e) for p, ti, e in zip(parameters, t, se_t, strict=True)]
     )
