@@ -72,8 +72,8 @@ from wheelvib.excitation.wheels import (
     iter_measured_inputs,
     iter_random_road_inputs,
     measured_inputs,
-    random_road_inputs,
     measured_setup,
+    random_road_inputs,
     wheel_layout,
 )
 from wheelvib.io.profiles import MAX_PROFILE_HEIGHT_M, MeasuredProfile, read_profile
