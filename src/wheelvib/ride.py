@@ -499,10 +499,12 @@ class RidePlan:
         and unevenness are unchanged."""
         return self.with_model(self._need().model.with_parameters(values))
 
-    def with_model(self, model: Model) -> RidePlan:
+    def with_model(self, model: Model, prepared: dict | None = None) -> RidePlan:
         """The same ride (road, speed, options) of another ``model``, sharing this plan's
-        road inputs where they are the same (:meth:`with_parameters`)."""
-        return _plan(model, self.spec, self.speed_m_s, self.options, self._inputs)
+        road inputs where they are the same (:meth:`with_parameters`); ``prepared``: a dict
+        {contact law: ``prepare_model(model, law)``} that rides of the same ``model`` share
+        (read, and filled where missing: the model is then prepared once for them all)."""
+        return _plan(model, self.spec, self.speed_m_s, self.options, self._inputs, prepared)
 
     def _input_key(self, *extra) -> tuple:
         m = self.model
@@ -843,11 +845,18 @@ def plan_ride(*args, **keywords) -> RidePlan:
     return _plan(model, road, speed_m_s, ride_options(**k))  # route and RideOptions fields
 
 
-def _plan(model: Model, road, speed_m_s, options: RideOptions, inputs=None) -> RidePlan:
+def _plan(model: Model, road, speed_m_s, options: RideOptions, inputs=None,
+          prepared: dict | None = None) -> RidePlan:  # fmt: skip
     """Plan stage: the model's parts in one call (with the contact law a curb descent
-    implies, :func:`descent_contact`), the checks with them, the prepared plan."""
+    implies, :func:`descent_contact`; ``prepared``: as :meth:`RidePlan.with_model`'s), the
+    checks with them, the prepared plan."""
     spec = parse_road(road) if isinstance(road, str) else road
-    parts = prepare_model(model, descent_contact(spec, model, options)[0].contact)
+    law = descent_contact(spec, model, options)[0].contact
+    parts = None if prepared is None else prepared.get(law)
+    if parts is None:
+        parts = prepare_model(model, law)
+        if prepared is not None:
+            prepared[law] = parts
     checked = check_options(model, spec, speed_m_s, options, system=parts.system,
                             layout=parts.layout)  # fmt: skip
     return prepare(checked, model, options, inputs, parts=parts)

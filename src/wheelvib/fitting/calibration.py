@@ -46,7 +46,7 @@ from __future__ import annotations
 import concurrent.futures
 import math
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import IO, Any
 
@@ -287,6 +287,17 @@ def ride_plans(
         )
         for r in rides
     )
+
+
+def plans_with(plans: Sequence[RidePlan], values: Mapping[str, float]) -> list[RidePlan]:
+    """Each plan's :meth:`~wheelvib.ride.RidePlan.with_parameters` of ``values``, the same
+    plans: plans of one model (:func:`ride_plans`) share one trial model, made once and so
+    prepared once (:func:`wheelvib.analysis.prepared.prepare_model`), not once per ride."""
+    plans = list(plans)
+    if plans and all(p.model is plans[0].model for p in plans):
+        trial, prepared = plans[0].model.with_parameters(values), {}
+        return [p.with_model(trial, prepared) for p in plans]
+    return [p.with_parameters(values) for p in plans]
 
 
 def predict_planned(
@@ -602,7 +613,7 @@ def _fit_on(
         # (average acceleration) is unconditionally stable, and a fit keeps no accuracy
         # notes; the initial and calibrated predictions are checked (predict_rides)
         values = expand_values(values)
-        trial = [p.with_parameters(values) for p in plans]
+        trial = plans_with(plans, values)
         return ride_residuals(rides, predict_planned(trial, rides, check=False))
 
     return least_squares_fit(residuals, specs, start, max_nfev=max_evaluations, tolerance=1e-8,
@@ -856,7 +867,7 @@ def calibrate(
     initial = predict_planned(plans, rides)
     fit = _fit_on(model, rides, specs, start, seed, dt_s, max_evaluations, plans=plans)
     values = fit.value_map()
-    predicted = predict_planned([p.with_parameters(expand_values(values)) for p in plans], rides)
+    predicted = predict_planned(plans_with(plans, expand_values(values)), rides)
     loo: tuple[LeaveOneOut, ...] = ()
     if leave_one_out and len(rides) > 1:
         loo = _leave_one_out(
