@@ -261,7 +261,10 @@ def random_road_inputs(
     vel = np.empty_like(disp)
     for p, (key, off) in enumerate(wheel):
         h, dh = cache[key]
-        idx = (np.arange(n_t) + off) % profile.n_points
+        if off + n_t <= profile.n_points:  # the same numbers as the index modulo N
+            idx = slice(off, off + n_t)
+        else:
+            idx = (np.arange(n_t) + off) % profile.n_points
         disp[:, p] = h[idx]
         vel[:, p] = v * dh[idx]
     if scale is not None:
