@@ -55,3 +55,25 @@ def test_scaled_unevenness_round_off(setup):
     for x, y in zip(a, b, strict=True):
         assert x.a_w_m_s2 == pytest.approx(y.a_w_m_s2, rel=1e-12)
         assert x.vdv_m_s1_75 == pytest.approx(y.vdv_m_s1_75, rel=1e-12)
+
+
+def test_refit_order_longest_step_first(setup):
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from wheelvib.fitting.calibration import refit_order, residual_rows
+
+    _, rides, _ = setup
+    n_rows = len(residual_rows(rides, range(len(rides))))
+    rng = np.random.default_rng(0)
+    J, r = rng.normal(size=(n_rows, 2)), rng.normal(size=n_rows)
+    order = refit_order(rides, SimpleNamespace(jacobian=J, residuals=r))
+    assert sorted(order) == list(range(len(rides)))
+    steps = [
+        np.linalg.norm(np.linalg.lstsq(J[rows], -r[rows], rcond=None)[0])
+        for rows in (residual_rows(rides, [j for j in range(len(rides)) if j != i])
+                     for i in order)
+    ]  # fmt: skip
+    assert steps == sorted(steps, reverse=True)
+    assert refit_order(rides, SimpleNamespace(jacobian=None, residuals=None)) == [0, 1, 2]

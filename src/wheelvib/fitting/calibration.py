@@ -675,10 +675,38 @@ def _leave_one_out(
     warm = None
     if fit.internal is not None and fit.jacobian is not None:
         warm = (fit.internal, fit.residuals, fit.jacobian)
+    order = refit_order(rides, fit)
     tasks = [(model, tuple(rides), i, specs, start, seed, dt_s, max_evaluations, warm)
-             for i in range(len(rides))]  # fmt: skip
-    return tuple(run_tasks(_refit_without, tasks, workers, preload=_PRELOAD, progress=progress,
-                           caller=_is_own_pool(workers)))  # fmt: skip
+             for i in order]  # fmt: skip
+    done = run_tasks(_refit_without, tasks, workers, preload=_PRELOAD, progress=progress,
+                     caller=_is_own_pool(workers))  # fmt: skip
+    out: list[LeaveOneOut | None] = [None] * len(rides)
+    for i, res in zip(order, done, strict=True):
+        out[i] = res
+    return tuple(out)  # type: ignore[arg-type]
+
+
+def refit_order(rides: Sequence[MeasuredRide], fit: LeastSquaresFit) -> list[int]:
+    """The leave-one-out refits, longest expected first (issue 24: the longest refit last
+    left a worker idle for seconds; the results are the same in any order). The refit
+    without ride i is expected to take the longer, the farther its optimum lies from the
+    full fit's: the Gauss-Newton step from the full optimum on the other rides' rows of
+    the full fit's residuals and Jacobian, whose length orders the refits (on the HERL
+    rides it picks the two longest of five, 7.9 and 5.3 s of 21.7). Without a Jacobian:
+    the rides' order."""
+    n = len(rides)
+    if fit.jacobian is None or fit.residuals is None:
+        return list(range(n))
+    J, r = np.asarray(fit.jacobian, float), np.asarray(fit.residuals, float)
+    size = []
+    for i in range(n):
+        rows = residual_rows(rides, [j for j in range(n) if j != i])
+        try:
+            step = np.linalg.lstsq(J[rows], -r[rows], rcond=None)[0]
+            size.append(float(np.linalg.norm(step)) if np.all(np.isfinite(step)) else 0.0)
+        except (np.linalg.LinAlgError, ValueError):
+            size.append(0.0)
+    return sorted(range(n), key=lambda i: -size[i])  # stable: ties in the rides' order
 
 
 def _is_own_pool(workers) -> bool:
