@@ -58,3 +58,11 @@ def test_caster_radius_resamples_the_front_only(model, monkeypatch):
     assert calls and set(calls) == {0.05}  # the rear wheels' samples were kept
     monkeypatch.setattr(wheels, "enveloped_profile", real)
     _same(a, _inputs(m))
+
+
+def test_bounded(model, monkeypatch):
+    monkeypatch.setattr(RoadInputStore, "MAX_BYTES", 1000)  # less than one ride's inputs
+    store = RoadInputStore()
+    _same(_inputs(model, store), _inputs(model))
+    assert not store._road
+    assert not any(samples for _, samples in store._profiles.values())

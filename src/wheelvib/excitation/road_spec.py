@@ -390,8 +390,9 @@ class RoadInputStore:
       (:func:`~wheelvib.excitation.wheels.random_road_inputs`' ``samples``), so a change of
       the caster radius alone samples the rear wheels' series again not at all.
 
-    Entries are kept most recent first, at most :attr:`SIZE` of each kind and
-    :attr:`MAX_BYTES` of samples in all (tests/excitation/test_road_input_store.py).
+    Entries are kept most recent first, at most :attr:`SIZE` of each kind, and at most
+    half of :attr:`MAX_BYTES` of samples and of road inputs each (a long ride's are not kept:
+    they would outlive the ride's own arrays; tests/excitation/test_road_input_store.py).
     """
 
     SIZE = 8
@@ -418,6 +419,11 @@ class RoadInputStore:
             got = _road_only_inputs(model, spec, speed_m_s, duration_s, dt_s, seed, coherence,
                                     band_hz, layout)  # fmt: skip
         self._keep(self._road, key, got)
+        total = 0
+        for k in reversed(list(self._road)):  # newest first; a long ride's are not kept
+            total += 2 * self._road[k][0].displacement_m.nbytes
+            if total > self.MAX_BYTES // 2:
+                del self._road[k]
         inputs, profile = got
         u = model.unevenness
         if u is None:
@@ -443,7 +449,7 @@ class RoadInputStore:
         total, kept = 0, 0
         for k in reversed(list(samples)):
             size = sum(a.nbytes for a in samples[k])
-            if total + size > self.MAX_BYTES or kept >= 2 * self.SIZE:
+            if total + size > self.MAX_BYTES // 2 or kept >= 2 * self.SIZE:
                 del samples[k]
             else:
                 total, kept = total + size, kept + 1
