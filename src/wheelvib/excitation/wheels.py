@@ -786,6 +786,8 @@ def spatial_inputs(
 
     Parameters
     ----------
+    model, speed_m_s, duration_s, dt_s
+        As for :func:`event_inputs`.
     heights : callable
         ``heights(x) -> (h_right, h_left, dh_right, dh_left)`` at road coordinates x [m]
         (front wheels start at 0); the slopes may be ``None`` when not smooth. It must be
@@ -793,8 +795,10 @@ def spatial_inputs(
         that :func:`iter_spatial_inputs` can evaluate it block by block.
     smooth : bool
         Whether point contact (a wheel without radius) is allowed.
+    description : str
+        What the road is, carried into :attr:`WheelInputs.description`.
     dx_max_m : float
-        Largest spatial grid step [m] of the enveloping (also <= R_min / 50).
+        Largest spatial grid step [m] of the enveloping (default 0.5 mm; also <= R_min / 50).
     layout : WheelLayout, optional
         The model's :func:`wheel_layout`, if the caller holds it (not derived again).
     """
@@ -828,24 +832,8 @@ def iter_spatial_inputs(
 
     Parameters
     ----------
-    model : Model
-        The wheelchair model; its inputs (the wheels: axle, side, radius) and geometry
-        (wheelbase, track) place each wheel on the road.
-    heights : callable
-        As for :func:`spatial_inputs`: ``heights(x) -> (h_right, h_left, dh_right,
-        dh_left)`` at road coordinates x [m], local (evaluated block by block here).
-    speed_m_s : float
-        Forward speed [m/s], > 0.
-    duration_s : float
-        Length of the ride [s] (time of the first sample 0).
-    dt_s : float
-        Time step of the inputs [s].
-    smooth : bool
-        Whether point contact (a wheel without radius) is allowed.
-    description : str
-        What the road is, carried into :attr:`WheelInputs.description`.
-    dx_max_m : float
-        Largest spatial grid step [m] of the enveloping (default 0.5 mm; also <= R_min / 50).
+    model, heights, speed_m_s, duration_s, dt_s, smooth, description, dx_max_m
+        As for :func:`spatial_inputs`.
     chunk_samples : int
         Time samples per yielded :class:`WheelInputs` (default 16,384; the last chunk may be
         shorter).
@@ -980,17 +968,8 @@ def iter_event_inputs(
 
     Parameters
     ----------
-    model : Model
-        The wheelchair model; its inputs (the wheels: axle, side, radius) and geometry
-        (wheelbase, track) place each wheel on the road.
-    events : sequence of RoadEvent
-        The events (:mod:`wheelvib.excitation.events`), superposed, the same on both tracks.
-    speed_m_s : float
-        Forward speed [m/s], > 0.
-    duration_s : float
-        Length of the ride [s] (time of the first sample 0).
-    dt_s : float
-        Time step of the inputs [s].
+    model, events, speed_m_s, duration_s, dt_s
+        As for :func:`event_inputs`.
     chunk_samples : int
         Time samples per yielded :class:`WheelInputs` (default 16,384; the last chunk may be
         shorter).
@@ -1107,17 +1086,8 @@ def iter_measured_inputs(
 
     Parameters
     ----------
-    model : Model
-        The wheelchair model; its inputs (the wheels: axle, side, radius) and geometry
-        (wheelbase, track) place each wheel on the road.
-    profile : MeasuredProfile
-        A measured height profile (:func:`wheelvib.io.read_profile`).
-    speed_m_s : float
-        Forward speed [m/s], > 0.
-    duration_s : float or None
-        Length of the ride [s]; None: until the front wheels reach the profile's end.
-    dt_s : float
-        Time step of the inputs [s].
+    model, profile, speed_m_s, duration_s, dt_s
+        As for :func:`measured_inputs`.
     chunk_samples : int
         Time samples per yielded :class:`WheelInputs` (default 16,384; the last chunk may be
         shorter).
