@@ -198,12 +198,16 @@ def _lanes_core(
             correct(c, xf, vf, xtf, vtf, anf)
             finish(c, af, rf, anf)
         if k >= stat_from:
+            # np.maximum, not max: the builtin's branch lets LLVM drop the store of the
+            # unchanged peak, and the vectorised loop then stores with vmaskmovpd
+            # (microcoded on this AMD Zen 3: 20 % of the kernel with 13 bodies weighted);
+            # np.maximum is a select, stored unconditionally. Same value (an operand).
             for t in range(nl):
                 xi = xf[t]
                 yi = out[t]
-                x_peak[t] = max(x_peak[t], abs(xi))
+                x_peak[t] = np.maximum(x_peak[t], abs(xi))
                 x_blk2[t] += xi * xi
-                a_peak[t] = max(a_peak[t], abs(yi))
+                a_peak[t] = np.maximum(a_peak[t], abs(yi))
                 a_blk2[t] += yi * yi
             ist[I_STAT] += 1
         if nsec > 0:
@@ -225,7 +229,7 @@ def _lanes_core(
                 sq = y * y
                 w_blk2[t] += sq
                 w_blk4[t] += sq * sq
-                w_peak[t] = max(w_peak[t], abs(y))
+                w_peak[t] = np.maximum(w_peak[t], abs(y))
                 w_win[t] += sq - ringf[pos, t]
                 ringf[pos, t] = sq
             pos += 1
@@ -240,7 +244,7 @@ def _lanes_core(
             ist[I_SEEN] += 1
             if ist[I_SEEN] >= m:
                 for t in range(nwl):
-                    w_max[t] = max(w_max[t], w_win[t])
+                    w_max[t] = np.maximum(w_max[t], w_win[t])
         ist[I_BLOCK] += 1
         if (ist[I_BLOCK] & (TINY_EVERY - 1)) == 0:
             for t in range(nl):
