@@ -152,17 +152,22 @@ def _slp_compiled(dispatcher):
         return dispatcher
     try:
         from numba.core import config
+        from numba.core.compiler_lock import global_compiler_lock
     except Exception:  # noqa: BLE001 - numba internals moved: compile as numba does
         return dispatcher
     compile_ = dispatcher.compile
 
     def compile(sig):
-        old = config.SLP_VECTORIZE
-        config.SLP_VECTORIZE = 1
-        try:
-            return compile_(sig)
-        finally:
-            config.SLP_VECTORIZE = old
+        # under numba's (re-entrant) compiler lock: another thread compiling at the same
+        # time (the web page runs rides in threads) neither sees the switch nor restores it
+        # in between
+        with global_compiler_lock:
+            old = config.SLP_VECTORIZE
+            config.SLP_VECTORIZE = 1
+            try:
+                return compile_(sig)
+            finally:
+                config.SLP_VECTORIZE = old
 
     dispatcher.compile = compile
     return dispatcher

@@ -182,3 +182,23 @@ def test_streaming_welch_needs_the_whole_first_segment():
     w.update(np.zeros(40))
     with pytest.raises(InputDataError, match="needs 100 samples; 40 of 100"):
         w.result()
+
+
+def test_streaming_welch_takes_empty_chunks_and_a_refilled_buffer():
+    """An empty chunk adds nothing, and a caller that refills one buffer for every chunk
+    gets the spectra of the record (the estimator keeps a copy of what it still needs, not
+    a view of the caller's array)."""
+    from wheelvib.analysis.spectral import StreamingWelch, welch_psd
+
+    rng = np.random.default_rng(11)
+    n, chunk = 20_000, 3_000
+    x = rng.normal(size=(n, 3))
+    w = StreamingWelch(n, 1e-3)
+    w.update(np.zeros((0, 3)))
+    buffer = np.empty((chunk, 3))
+    for i in range(0, n, chunk):
+        part = x[i : i + chunk]
+        buffer[: len(part)] = part
+        w.update(buffer[: len(part)])
+        w.update(np.zeros((0, 3)))
+    np.testing.assert_allclose(w.result()[1], welch_psd(x, 1e-3)[1], rtol=1e-12)

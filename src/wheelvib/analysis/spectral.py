@@ -231,6 +231,8 @@ class StreamingWelch:
         x = np.asarray(chunk, float)
         if self._ndim is None:
             self._ndim = x.ndim
+        if x.shape[0] == 0:  # an empty chunk adds nothing
+            return
         x = np.ascontiguousarray(x.reshape(x.shape[0], -1))
         left = self._buffer if self._buffer is not None else x[:0]
         self._seen += x.shape[0]
@@ -239,8 +241,8 @@ class StreamingWelch:
             self._count += 1
             self._next += self.step
         keep = self._next - self._buffer_start
-        if keep >= left.shape[0]:  # what is left lies in this chunk
-            self._buffer = x[keep - left.shape[0] :]
+        if keep >= left.shape[0]:  # what is left lies in this chunk (a copy: the caller
+            self._buffer = x[keep - left.shape[0] :].copy()  # may refill its buffer)
         else:
             self._buffer = np.concatenate([left[keep:], x], axis=0)
         self._buffer_start = self._next
@@ -253,7 +255,9 @@ class StreamingWelch:
         nper), written by the compiled :func:`_welch_rows` with the mean removed and the
         window applied, and the density is added to the sum by :func:`_welch_add`: the same
         operations in the same order as the numpy expressions (the fallback without numba),
-        bit for bit (tested against :func:`welch_psd` of the whole record to 1e-12). The
+        bit for bit for records of two or more channels (one channel: to about 2e-14, numpy's
+        mean of a 1-D segment sums pairwise; tested against :func:`welch_psd` of the whole
+        record to 1e-12). The
         one-sided factor 2 is folded into the scale (a product by 2 is exact)."""
         nc = right.shape[1]
         if self._win is None:
