@@ -62,6 +62,7 @@ KERNEL_SOURCES = (
     "analysis/step.py",
     "analysis/fast.py",
     "analysis/fused.py",
+    "analysis/deferred.py",
     "analysis/contact.py",
     "analysis/contact_law.py",
     "analysis/batch_time.py",

@@ -1,0 +1,367 @@
+"""Deferred weighting: the ISO 2631-1 filter and the metric reductions of the fused kernels,
+run per block of samples, out of the step's dependency chain.
+
+The fused kernels (:func:`wheelvib.analysis.fused._fused_core`, one configuration, a lane
+per body; :func:`wheelvib.analysis.batch_time._lanes_core`, four configurations side by
+side) used to weight and reduce every sample right after its step, through state arrays in
+memory. Now the step loop only writes each sample's displacement and output acceleration
+into a block buffer of :data:`DEFER` samples (a few kB: it stays in L1), and every block
+:func:`reduce_block` runs, over time, four lanes (or sixteen) at a time, with the filter
+states, the block sums, the peaks and the window sum held in local scalars (registers)
+across the samples of the block and written back once per block:
+
+* peak |x|, sum of x^2, peak |a|, sum of a^2 (:func:`stats_block`);
+* the weighting sections, one section over the block at a time, sixteen lanes together so
+  that four independent recursions overlap (:func:`weigh_block`);
+* a_w^2, a_w^4, peak |a_w|, the running window sum and its maximum (:func:`moments_block`).
+
+Per lane the operations and their order are exactly those of the per-sample loops they
+replace (sample after sample, the sections in order, the window's fresh sum every m samples
+at the same sample, the :data:`TINY` flush of the filter states and the
+:data:`FLUSH_SAMPLES` block sums at the same sample counts), so every result is bit for bit
+what the per-sample loops gave. The lanes of one group are independent, so running them
+over time instead of sample by sample changes no value.
+
+Layout-agnostic: the buffers are (DEFER, L) (L lanes of the step's flat state) and
+(DEFER, Lw) (Lw weighted lanes, groups of four whose sources in the step's state are
+``goff``); the accumulators are two small arrays, ``la`` (:data:`N_LA`, L) and ``wa``
+(:data:`N_WA`, Lw), which the kernels fill from and write back to their own ``acc`` layout.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wheelvib.jit import NUMBA_AVAILABLE, njit_contract, njit_inline
+
+if NUMBA_AVAILABLE:  # pragma: no cover - exercised by the environment, not by a test
+    from llvmlite import ir as _llvm_ir
+    from numba.core import types as _types
+    from numba.extending import intrinsic as _intrinsic
+
+__all__ = [
+    "DEFER",
+    "FLUSH_SAMPLES",
+    "TINY",
+    "TINY_EVERY",
+    "flush_tiny",
+    "reduce_block",
+]
+
+#: Samples summed into the block accumulators before they are added to the totals.
+FLUSH_SAMPLES = 1024
+#: State values (x, v, a, r, filter states) below this magnitude are set to zero every
+#: TINY_EVERY samples. A response that decays on a flat stretch of road would otherwise
+#: sink into subnormal numbers (below 2.2e-308), whose arithmetic is ~100x slower; 1e-60
+#: keeps every square and fourth power of the reductions normal (1e-240), and changes the
+#: metrics by nothing representable (a change of at most 1e-60 in a state of a stable
+#: linear system). Not a physical threshold: 1e-60 (SI units) is far below any resolution.
+TINY = 1e-60
+TINY_EVERY = 16  # a power of two dividing FLUSH_SAMPLES
+#: Samples buffered by the step loop before :func:`reduce_block` runs (16 lanes: 2 x 8 kB).
+DEFER = 64
+
+# rows of the lane accumulators la (N_LA, L): peak |x|, block and total sum of x^2, the same
+# of the output acceleration a
+L_XPK, L_XB2, L_XT2, L_APK, L_AB2, L_AT2 = 0, 1, 2, 3, 4, 5
+N_LA = 6
+# rows of the weighted accumulators wa (N_WA, Lw): block and total sums of a_w^2 and a_w^4,
+# peak |a_w|, the running window sum and its maximum
+V_B2, V_B4, V_T2, V_T4, V_PK, V_WIN, V_MAX = 0, 1, 2, 3, 4, 5, 6
+N_WA = 7
+# entries of a kernel's integer state (N_IST,): ring position, samples weighted, samples in
+# the statistics of x and a, samples since the last block-sum flush
+I_POS, I_SEEN, I_STAT, I_BLOCK = 0, 1, 2, 3
+N_IST = 4
+
+
+# ----------------------------------------------------------------------------- scalars
+if NUMBA_AVAILABLE:  # pragma: no cover - compiled
+
+    @_intrinsic
+    def _fma_intrinsic(typingctx, a, b, c):
+        """llvm.fma.f64: a b + c rounded once."""
+        sig = _types.float64(_types.float64, _types.float64, _types.float64)
+
+        def codegen(context, builder, signature, args):
+            d = _llvm_ir.DoubleType()
+            fn = builder.module.declare_intrinsic(
+                "llvm.fma", [d], _llvm_ir.FunctionType(d, [d, d, d])
+            )
+            return builder.call(fn, args)
+
+        return sig, codegen
+
+    @njit_inline
+    def fma(a, b, c):
+        """a b + c with one rounding, always (the "contract" flag lets LLVM fuse a
+        multiply-add only where its instruction selection sees the pattern, which
+        depends on the shape of the code around it: the a_w^4 sum, fused in the
+        per-sample loops, was not in one lane of the block loop)."""
+        return _fma_intrinsic(a, b, c)
+
+else:
+
+    def fma(a, b, c):
+        """a b + c (the interpreted fallback rounds twice)."""
+        return a * b + c
+
+
+@njit_inline
+def _tiny1(z):  # pragma: no cover - compiled
+    """z, or +0.0 where |z| < TINY, without a branch: (|z| >= TINY) z + 0.0 is z itself for
+    every other z (NaN and inf included) and +0.0 (not -0.0) for the flushed ones, exactly
+    the value the ``if abs(z) < TINY: z = 0.0`` it replaces gives."""
+    return (abs(z) >= TINY) * z + 0.0
+
+
+@njit_inline
+def flush_tiny(z):  # pragma: no cover - compiled
+    """z[i] = 0.0 where |z[i]| < TINY (1-D ``z``), branch-free (:func:`_tiny1`)."""
+    for i in range(z.shape[0]):
+        z[i] = _tiny1(z[i])
+
+
+@njit_inline
+def _tiny4(p):  # pragma: no cover - compiled
+    return _tiny1(p[0]), _tiny1(p[1]), _tiny1(p[2]), _tiny1(p[3])
+
+
+@njit_inline
+def _get4(A, j, i):  # pragma: no cover - compiled
+    return A[j, i], A[j, i + 1], A[j, i + 2], A[j, i + 3]
+
+
+@njit_inline
+def _put4(A, j, i, t):  # pragma: no cover - compiled
+    A[j, i], A[j, i + 1], A[j, i + 2], A[j, i + 3] = t[0], t[1], t[2], t[3]
+
+
+@njit_inline
+def _add4(s, t):  # pragma: no cover - compiled
+    return s[0] + t[0], s[1] + t[1], s[2] + t[2], s[3] + t[3]
+
+
+@njit_inline
+def _max4(s, t):  # pragma: no cover - compiled
+    """Lane-wise maximum, np.maximum (a select, stored unconditionally: the builtin max is
+    a branch that leads LLVM to masked stores)."""
+    return (
+        np.maximum(s[0], t[0]),
+        np.maximum(s[1], t[1]),
+        np.maximum(s[2], t[2]),
+        np.maximum(s[3], t[3]),
+    )
+
+
+@njit_inline
+def _stat1(xi, yi, xp, x2, ap, a2):  # pragma: no cover - compiled
+    """Peak |x|, sum of x^2, peak |a|, sum of a^2 after the sample (x, a) = (xi, yi)."""
+    return np.maximum(xp, abs(xi)), x2 + xi * xi, np.maximum(ap, abs(yi)), a2 + yi * yi
+
+
+@njit_inline
+def _section1(xc, z1, z2, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
+    """One second-order section, direct form II transposed as ``scipy.signal.sosfilt``:
+    (y, new z1, new z2) of input xc and state (z1, z2)."""
+    y = b0 * xc + z1
+    return y, b1 * xc - a1 * y + z2, b2 * xc - a2 * y
+
+
+@njit_inline
+def _section4(x, p, q, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
+    """:func:`_section1` of four lanes: (y, z1, z2) as three 4-tuples."""
+    y0, p0, q0 = _section1(x[0], p[0], q[0], b0, b1, b2, a1, a2)
+    y1, p1, q1 = _section1(x[1], p[1], q[1], b0, b1, b2, a1, a2)
+    y2, p2, q2 = _section1(x[2], p[2], q[2], b0, b1, b2, a1, a2)
+    y3, p3, q3 = _section1(x[3], p[3], q[3], b0, b1, b2, a1, a2)
+    return (y0, y1, y2, y3), (p0, p1, p2, p3), (q0, q1, q2, q3)
+
+
+@njit_inline
+def _moments1(y, b2, b4, pk, win, old):  # pragma: no cover - compiled
+    """a_w^2 and a_w^4 block sums, peak |a_w| and the running window sum (with the square
+    ``old`` leaving the window) after the weighted value y; also returns y^2."""
+    sq = y * y
+    return b2 + sq, fma(sq, sq, b4), np.maximum(pk, abs(y)), win + (sq - old), sq
+
+
+# ----------------------------------------------------------------------------- block passes
+@njit_inline
+def stats_block(xbuf, obuf, nb, js, jf, la):  # pragma: no cover - compiled
+    """Peak |x|, sum of x^2, peak |a|, sum of a^2 of the buffered samples js .. nb - 1 (the
+    earlier ones are before ``stat_from``), four lanes at a time, over time; after sample
+    ``jf`` (the FLUSH_SAMPLES-th sample of the flush block, -1: none in this block) the
+    block sums are added to the totals and restart at zero."""
+    for i in range(0, la.shape[1], 4):
+        xp = _get4(la, L_XPK, i)
+        x2 = _get4(la, L_XB2, i)
+        ap = _get4(la, L_APK, i)
+        a2 = _get4(la, L_AB2, i)
+        for j in range(nb):
+            if j >= js:
+                xs = _get4(xbuf, j, i)
+                ys = _get4(obuf, j, i)
+                c0 = _stat1(xs[0], ys[0], xp[0], x2[0], ap[0], a2[0])
+                c1 = _stat1(xs[1], ys[1], xp[1], x2[1], ap[1], a2[1])
+                c2 = _stat1(xs[2], ys[2], xp[2], x2[2], ap[2], a2[2])
+                c3 = _stat1(xs[3], ys[3], xp[3], x2[3], ap[3], a2[3])
+                xp = (c0[0], c1[0], c2[0], c3[0])
+                x2 = (c0[1], c1[1], c2[1], c3[1])
+                ap = (c0[2], c1[2], c2[2], c3[2])
+                a2 = (c0[3], c1[3], c2[3], c3[3])
+            if j == jf:
+                _put4(la, L_XT2, i, _add4(_get4(la, L_XT2, i), x2))
+                _put4(la, L_AT2, i, _add4(_get4(la, L_AT2, i), a2))
+                x2 = (0.0, 0.0, 0.0, 0.0)
+                a2 = (0.0, 0.0, 0.0, 0.0)
+        _put4(la, L_XPK, i, xp)
+        _put4(la, L_XB2, i, x2)
+        _put4(la, L_APK, i, ap)
+        _put4(la, L_AB2, i, a2)
+
+
+@njit_inline
+def weigh_block(ybuf, nb, cnt0, sos, z1, z2):  # pragma: no cover - compiled
+    """The weighting sections (``sos`` (n_sec, 6)) over the buffered samples, in place in
+    ``ybuf`` (DEFER, Lw): one section at a time over the block, sixteen lanes together
+    (four independent recursions in flight), then the remaining groups of four; the states
+    ``z1``, ``z2`` (n_sec, Lw) held in locals and set to zero below TINY after every sample
+    whose count (``cnt0`` + j + 1) is a multiple of TINY_EVERY, as the per-sample loop did."""
+    lw = ybuf.shape[1]
+    for s in range(sos.shape[0]):
+        b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
+        i = 0
+        while i + 16 <= lw:
+            p0, p1, p2, p3 = (
+                _get4(z1, s, i),
+                _get4(z1, s, i + 4),
+                _get4(z1, s, i + 8),
+                _get4(z1, s, i + 12),
+            )
+            q0, q1, q2, q3 = (
+                _get4(z2, s, i),
+                _get4(z2, s, i + 4),
+                _get4(z2, s, i + 8),
+                _get4(z2, s, i + 12),
+            )
+            for j in range(nb):
+                y0, p0, q0 = _section4(_get4(ybuf, j, i), p0, q0, b0, b1, b2, a1, a2)
+                y1, p1, q1 = _section4(_get4(ybuf, j, i + 4), p1, q1, b0, b1, b2, a1, a2)
+                y2, p2, q2 = _section4(_get4(ybuf, j, i + 8), p2, q2, b0, b1, b2, a1, a2)
+                y3, p3, q3 = _section4(_get4(ybuf, j, i + 12), p3, q3, b0, b1, b2, a1, a2)
+                _put4(ybuf, j, i, y0)
+                _put4(ybuf, j, i + 4, y1)
+                _put4(ybuf, j, i + 8, y2)
+                _put4(ybuf, j, i + 12, y3)
+                if ((cnt0 + j + 1) & (TINY_EVERY - 1)) == 0:
+                    p0, p1, p2, p3 = _tiny4(p0), _tiny4(p1), _tiny4(p2), _tiny4(p3)
+                    q0, q1, q2, q3 = _tiny4(q0), _tiny4(q1), _tiny4(q2), _tiny4(q3)
+            _put4(z1, s, i, p0)
+            _put4(z1, s, i + 4, p1)
+            _put4(z1, s, i + 8, p2)
+            _put4(z1, s, i + 12, p3)
+            _put4(z2, s, i, q0)
+            _put4(z2, s, i + 4, q1)
+            _put4(z2, s, i + 8, q2)
+            _put4(z2, s, i + 12, q3)
+            i += 16
+        while i < lw:
+            p0 = _get4(z1, s, i)
+            q0 = _get4(z2, s, i)
+            for j in range(nb):
+                y0, p0, q0 = _section4(_get4(ybuf, j, i), p0, q0, b0, b1, b2, a1, a2)
+                _put4(ybuf, j, i, y0)
+                if ((cnt0 + j + 1) & (TINY_EVERY - 1)) == 0:
+                    p0 = _tiny4(p0)
+                    q0 = _tiny4(q0)
+            _put4(z1, s, i, p0)
+            _put4(z2, s, i, q0)
+            i += 4
+
+
+@njit_inline
+def moments_block(ybuf, nb, jf, pos0, seen0, ring, wa):  # pragma: no cover - compiled
+    """a_w^2, a_w^4 block sums, peak |a_w|, the running window sum (the squares in
+    ``ring`` (m, Lw) at row ``pos``, a fresh sum of the ring every time it wraps) and, once
+    ``seen`` >= m samples, its maximum, four lanes at a time over the buffered samples;
+    after sample ``jf`` the block sums go to the totals."""
+    m = ring.shape[0]
+    for i in range(0, wa.shape[1], 4):
+        b2 = _get4(wa, V_B2, i)
+        b4 = _get4(wa, V_B4, i)
+        pk = _get4(wa, V_PK, i)
+        win = _get4(wa, V_WIN, i)
+        mx = _get4(wa, V_MAX, i)
+        pos = pos0
+        seen = seen0
+        for j in range(nb):
+            y = _get4(ybuf, j, i)
+            old = _get4(ring, pos, i)
+            c0 = _moments1(y[0], b2[0], b4[0], pk[0], win[0], old[0])
+            c1 = _moments1(y[1], b2[1], b4[1], pk[1], win[1], old[1])
+            c2 = _moments1(y[2], b2[2], b4[2], pk[2], win[2], old[2])
+            c3 = _moments1(y[3], b2[3], b4[3], pk[3], win[3], old[3])
+            b2 = (c0[0], c1[0], c2[0], c3[0])
+            b4 = (c0[1], c1[1], c2[1], c3[1])
+            pk = (c0[2], c1[2], c2[2], c3[2])
+            win = (c0[3], c1[3], c2[3], c3[3])
+            _put4(ring, pos, i, (c0[4], c1[4], c2[4], c3[4]))
+            pos += 1
+            if pos == m:
+                # a fresh sum of the window every m samples: no drift of the running update
+                pos = 0
+                w0 = w1 = w2 = w3 = 0.0
+                for r in range(m):
+                    w0 += ring[r, i]
+                    w1 += ring[r, i + 1]
+                    w2 += ring[r, i + 2]
+                    w3 += ring[r, i + 3]
+                win = (w0, w1, w2, w3)
+            seen += 1
+            if seen >= m:
+                mx = _max4(mx, win)
+            if j == jf:
+                _put4(wa, V_T2, i, _add4(_get4(wa, V_T2, i), b2))
+                _put4(wa, V_T4, i, _add4(_get4(wa, V_T4, i), b4))
+                b2 = (0.0, 0.0, 0.0, 0.0)
+                b4 = (0.0, 0.0, 0.0, 0.0)
+        _put4(wa, V_B2, i, b2)
+        _put4(wa, V_B4, i, b4)
+        _put4(wa, V_PK, i, pk)
+        _put4(wa, V_WIN, i, win)
+        _put4(wa, V_MAX, i, mx)
+
+
+def reduce_block(
+    xbuf, obuf, nb, js, ist, sos, goff, ybuf, z1, z2, ring, la, wa
+):  # pragma: no cover - compiled
+    """Reduce the ``nb`` buffered samples (rows of ``xbuf``, ``obuf`` (DEFER, L)): the
+    statistics of x and a from row ``js`` on, and with sections (``sos`` (n_sec, 6), 0
+    rows: none) the weighting of the lane groups starting at ``goff`` (into ``ybuf``
+    (DEFER, 4 len(goff))) and its moments. ``ist`` (N_IST,) the kernel's counts (I_POS,
+    I_SEEN, I_STAT, I_BLOCK), updated."""
+    cnt0 = ist[I_BLOCK]
+    jf = FLUSH_SAMPLES - 1 - cnt0  # the row after which the block sums are flushed
+    if jf >= nb:
+        jf = -1
+    stats_block(xbuf, obuf, nb, js, jf, la)
+    if js < nb:
+        ist[I_STAT] += nb - js
+    if sos.shape[0] > 0:
+        for j in range(nb):
+            for g in range(goff.shape[0]):
+                o = goff[g]
+                for q in range(4):
+                    ybuf[j, 4 * g + q] = obuf[j, o + q]
+        weigh_block(ybuf, nb, cnt0, sos, z1, z2)
+        moments_block(ybuf, nb, jf, ist[I_POS], ist[I_SEEN], ring, wa)
+        ist[I_POS] = (ist[I_POS] + nb) % ring.shape[0]
+        ist[I_SEEN] += nb
+    cnt = cnt0 + nb
+    if cnt >= FLUSH_SAMPLES:
+        cnt -= FLUSH_SAMPLES
+    ist[I_BLOCK] = cnt
+
+
+reduce_block = njit_contract(reduce_block)
