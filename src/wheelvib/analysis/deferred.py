@@ -188,37 +188,73 @@ def _moments1(y, b2, b4, pk, win, old):  # pragma: no cover - compiled
 
 # ----------------------------------------------------------------------------- block passes
 @njit_inline
+def _stats_run(xbuf, obuf, j0, j1, i, xp, x2, ap, a2):  # pragma: no cover - compiled
+    """:func:`_stat1` of lanes i .. i + 3 over the buffered samples j0 .. j1 - 1 (a loop
+    without a branch: one basic block, which the SLP vectoriser packs)."""
+    for j in range(j0, j1):
+        xs = _get4(xbuf, j, i)
+        ys = _get4(obuf, j, i)
+        c0 = _stat1(xs[0], ys[0], xp[0], x2[0], ap[0], a2[0])
+        c1 = _stat1(xs[1], ys[1], xp[1], x2[1], ap[1], a2[1])
+        c2 = _stat1(xs[2], ys[2], xp[2], x2[2], ap[2], a2[2])
+        c3 = _stat1(xs[3], ys[3], xp[3], x2[3], ap[3], a2[3])
+        xp = (c0[0], c1[0], c2[0], c3[0])
+        x2 = (c0[1], c1[1], c2[1], c3[1])
+        ap = (c0[2], c1[2], c2[2], c3[2])
+        a2 = (c0[3], c1[3], c2[3], c3[3])
+    return xp, x2, ap, a2
+
+
+@njit_inline
 def stats_block(xbuf, obuf, nb, js, jf, la):  # pragma: no cover - compiled
     """Peak |x|, sum of x^2, peak |a|, sum of a^2 of the buffered samples js .. nb - 1 (the
     earlier ones are before ``stat_from``), four lanes at a time, over time; after sample
     ``jf`` (the FLUSH_SAMPLES-th sample of the flush block, -1: none in this block) the
     block sums are added to the totals and restart at zero."""
+    e1 = jf + 1  # samples 0 .. jf before the flush (none if jf = -1)
     for i in range(0, la.shape[1], 4):
         xp = _get4(la, L_XPK, i)
         x2 = _get4(la, L_XB2, i)
         ap = _get4(la, L_APK, i)
         a2 = _get4(la, L_AB2, i)
-        for j in range(nb):
-            if j >= js:
-                xs = _get4(xbuf, j, i)
-                ys = _get4(obuf, j, i)
-                c0 = _stat1(xs[0], ys[0], xp[0], x2[0], ap[0], a2[0])
-                c1 = _stat1(xs[1], ys[1], xp[1], x2[1], ap[1], a2[1])
-                c2 = _stat1(xs[2], ys[2], xp[2], x2[2], ap[2], a2[2])
-                c3 = _stat1(xs[3], ys[3], xp[3], x2[3], ap[3], a2[3])
-                xp = (c0[0], c1[0], c2[0], c3[0])
-                x2 = (c0[1], c1[1], c2[1], c3[1])
-                ap = (c0[2], c1[2], c2[2], c3[2])
-                a2 = (c0[3], c1[3], c2[3], c3[3])
-            if j == jf:
-                _put4(la, L_XT2, i, _add4(_get4(la, L_XT2, i), x2))
-                _put4(la, L_AT2, i, _add4(_get4(la, L_AT2, i), a2))
-                x2 = (0.0, 0.0, 0.0, 0.0)
-                a2 = (0.0, 0.0, 0.0, 0.0)
+        if jf >= 0:
+            xp, x2, ap, a2 = _stats_run(xbuf, obuf, min(js, e1), e1, i, xp, x2, ap, a2)
+            _put4(la, L_XT2, i, _add4(_get4(la, L_XT2, i), x2))
+            _put4(la, L_AT2, i, _add4(_get4(la, L_AT2, i), a2))
+            x2 = (0.0, 0.0, 0.0, 0.0)
+            a2 = (0.0, 0.0, 0.0, 0.0)
+        xp, x2, ap, a2 = _stats_run(xbuf, obuf, max(js, e1), nb, i, xp, x2, ap, a2)
         _put4(la, L_XPK, i, xp)
         _put4(la, L_XB2, i, x2)
         _put4(la, L_APK, i, ap)
         _put4(la, L_AB2, i, a2)
+
+
+@njit_inline
+def _sections16(ybuf, j0, j1, i, p, q, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
+    """One section over samples j0 .. j1 - 1 of lanes i .. i + 15 in place (states ``p``,
+    ``q``: four 4-tuples each), without a branch."""
+    p0, p1, p2, p3 = p
+    q0, q1, q2, q3 = q
+    for j in range(j0, j1):
+        y0, p0, q0 = _section4(_get4(ybuf, j, i), p0, q0, b0, b1, b2, a1, a2)
+        y1, p1, q1 = _section4(_get4(ybuf, j, i + 4), p1, q1, b0, b1, b2, a1, a2)
+        y2, p2, q2 = _section4(_get4(ybuf, j, i + 8), p2, q2, b0, b1, b2, a1, a2)
+        y3, p3, q3 = _section4(_get4(ybuf, j, i + 12), p3, q3, b0, b1, b2, a1, a2)
+        _put4(ybuf, j, i, y0)
+        _put4(ybuf, j, i + 4, y1)
+        _put4(ybuf, j, i + 8, y2)
+        _put4(ybuf, j, i + 12, y3)
+    return (p0, p1, p2, p3), (q0, q1, q2, q3)
+
+
+@njit_inline
+def _sections4(ybuf, j0, j1, i, p0, q0, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
+    """:func:`_sections16` for the four lanes i .. i + 3."""
+    for j in range(j0, j1):
+        y0, p0, q0 = _section4(_get4(ybuf, j, i), p0, q0, b0, b1, b2, a1, a2)
+        _put4(ybuf, j, i, y0)
+    return p0, q0
 
 
 @njit_inline
@@ -227,57 +263,78 @@ def weigh_block(ybuf, nb, cnt0, sos, z1, z2):  # pragma: no cover - compiled
     ``ybuf`` (DEFER, Lw): one section at a time over the block, sixteen lanes together
     (four independent recursions in flight), then the remaining groups of four; the states
     ``z1``, ``z2`` (n_sec, Lw) held in locals and set to zero below TINY after every sample
-    whose count (``cnt0`` + j + 1) is a multiple of TINY_EVERY, as the per-sample loop did."""
+    whose count (``cnt0`` + j + 1) is a multiple of TINY_EVERY, as the per-sample loop did
+    (the block is run in stretches ending at those samples)."""
     lw = ybuf.shape[1]
     for s in range(sos.shape[0]):
         b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
         i = 0
         while i + 16 <= lw:
-            p0, p1, p2, p3 = (
-                _get4(z1, s, i),
-                _get4(z1, s, i + 4),
-                _get4(z1, s, i + 8),
-                _get4(z1, s, i + 12),
-            )
-            q0, q1, q2, q3 = (
-                _get4(z2, s, i),
-                _get4(z2, s, i + 4),
-                _get4(z2, s, i + 8),
-                _get4(z2, s, i + 12),
-            )
-            for j in range(nb):
-                y0, p0, q0 = _section4(_get4(ybuf, j, i), p0, q0, b0, b1, b2, a1, a2)
-                y1, p1, q1 = _section4(_get4(ybuf, j, i + 4), p1, q1, b0, b1, b2, a1, a2)
-                y2, p2, q2 = _section4(_get4(ybuf, j, i + 8), p2, q2, b0, b1, b2, a1, a2)
-                y3, p3, q3 = _section4(_get4(ybuf, j, i + 12), p3, q3, b0, b1, b2, a1, a2)
-                _put4(ybuf, j, i, y0)
-                _put4(ybuf, j, i + 4, y1)
-                _put4(ybuf, j, i + 8, y2)
-                _put4(ybuf, j, i + 12, y3)
-                if ((cnt0 + j + 1) & (TINY_EVERY - 1)) == 0:
-                    p0, p1, p2, p3 = _tiny4(p0), _tiny4(p1), _tiny4(p2), _tiny4(p3)
-                    q0, q1, q2, q3 = _tiny4(q0), _tiny4(q1), _tiny4(q2), _tiny4(q3)
-            _put4(z1, s, i, p0)
-            _put4(z1, s, i + 4, p1)
-            _put4(z1, s, i + 8, p2)
-            _put4(z1, s, i + 12, p3)
-            _put4(z2, s, i, q0)
-            _put4(z2, s, i + 4, q1)
-            _put4(z2, s, i + 8, q2)
-            _put4(z2, s, i + 12, q3)
+            p = (_get4(z1, s, i), _get4(z1, s, i + 4), _get4(z1, s, i + 8), _get4(z1, s, i + 12))
+            q = (_get4(z2, s, i), _get4(z2, s, i + 4), _get4(z2, s, i + 8), _get4(z2, s, i + 12))
+            j = 0
+            while j < nb:
+                e = min(nb, j + TINY_EVERY - ((cnt0 + j) & (TINY_EVERY - 1)))
+                p, q = _sections16(ybuf, j, e, i, p, q, b0, b1, b2, a1, a2)
+                if ((cnt0 + e) & (TINY_EVERY - 1)) == 0:
+                    p = (_tiny4(p[0]), _tiny4(p[1]), _tiny4(p[2]), _tiny4(p[3]))
+                    q = (_tiny4(q[0]), _tiny4(q[1]), _tiny4(q[2]), _tiny4(q[3]))
+                j = e
+            for h in range(4):
+                _put4(z1, s, i + 4 * h, p[h])
+                _put4(z2, s, i + 4 * h, q[h])
             i += 16
         while i < lw:
             p0 = _get4(z1, s, i)
             q0 = _get4(z2, s, i)
-            for j in range(nb):
-                y0, p0, q0 = _section4(_get4(ybuf, j, i), p0, q0, b0, b1, b2, a1, a2)
-                _put4(ybuf, j, i, y0)
-                if ((cnt0 + j + 1) & (TINY_EVERY - 1)) == 0:
+            j = 0
+            while j < nb:
+                e = min(nb, j + TINY_EVERY - ((cnt0 + j) & (TINY_EVERY - 1)))
+                p0, q0 = _sections4(ybuf, j, e, i, p0, q0, b0, b1, b2, a1, a2)
+                if ((cnt0 + e) & (TINY_EVERY - 1)) == 0:
                     p0 = _tiny4(p0)
                     q0 = _tiny4(q0)
+                j = e
             _put4(z1, s, i, p0)
             _put4(z2, s, i, q0)
             i += 4
+
+
+@njit_inline
+def _moments_run(ybuf, ring, j0, j1, pos, i, b2, b4, pk, win, mx, domax):  # pragma: no cover
+    """:func:`_moments1` of lanes i .. i + 3 over samples j0 .. j1 - 1 (ring rows pos ..,
+    no wrap inside), and with ``domax`` the window maximum after each: two loops without
+    a branch."""
+    if domax:
+        for j in range(j0, j1):
+            r = pos + (j - j0)
+            y = _get4(ybuf, j, i)
+            old = _get4(ring, r, i)
+            c0 = _moments1(y[0], b2[0], b4[0], pk[0], win[0], old[0])
+            c1 = _moments1(y[1], b2[1], b4[1], pk[1], win[1], old[1])
+            c2 = _moments1(y[2], b2[2], b4[2], pk[2], win[2], old[2])
+            c3 = _moments1(y[3], b2[3], b4[3], pk[3], win[3], old[3])
+            b2 = (c0[0], c1[0], c2[0], c3[0])
+            b4 = (c0[1], c1[1], c2[1], c3[1])
+            pk = (c0[2], c1[2], c2[2], c3[2])
+            win = (c0[3], c1[3], c2[3], c3[3])
+            _put4(ring, r, i, (c0[4], c1[4], c2[4], c3[4]))
+            mx = _max4(mx, win)
+    else:
+        for j in range(j0, j1):
+            r = pos + (j - j0)
+            y = _get4(ybuf, j, i)
+            old = _get4(ring, r, i)
+            c0 = _moments1(y[0], b2[0], b4[0], pk[0], win[0], old[0])
+            c1 = _moments1(y[1], b2[1], b4[1], pk[1], win[1], old[1])
+            c2 = _moments1(y[2], b2[2], b4[2], pk[2], win[2], old[2])
+            c3 = _moments1(y[3], b2[3], b4[3], pk[3], win[3], old[3])
+            b2 = (c0[0], c1[0], c2[0], c3[0])
+            b4 = (c0[1], c1[1], c2[1], c3[1])
+            pk = (c0[2], c1[2], c2[2], c3[2])
+            win = (c0[3], c1[3], c2[3], c3[3])
+            _put4(ring, r, i, (c0[4], c1[4], c2[4], c3[4]))
+    return b2, b4, pk, win, mx
 
 
 @njit_inline
@@ -285,7 +342,8 @@ def moments_block(ybuf, nb, jf, pos0, seen0, ring, wa):  # pragma: no cover - co
     """a_w^2, a_w^4 block sums, peak |a_w|, the running window sum (the squares in
     ``ring`` (m, Lw) at row ``pos``, a fresh sum of the ring every time it wraps) and, once
     ``seen`` >= m samples, its maximum, four lanes at a time over the buffered samples;
-    after sample ``jf`` the block sums go to the totals."""
+    after sample ``jf`` the block sums go to the totals. The block runs in stretches that
+    end where the ring wraps, where the maximum starts and after sample ``jf``."""
     m = ring.shape[0]
     for i in range(0, wa.shape[1], 4):
         b2 = _get4(wa, V_B2, i)
@@ -295,22 +353,25 @@ def moments_block(ybuf, nb, jf, pos0, seen0, ring, wa):  # pragma: no cover - co
         mx = _get4(wa, V_MAX, i)
         pos = pos0
         seen = seen0
-        for j in range(nb):
-            y = _get4(ybuf, j, i)
-            old = _get4(ring, pos, i)
-            c0 = _moments1(y[0], b2[0], b4[0], pk[0], win[0], old[0])
-            c1 = _moments1(y[1], b2[1], b4[1], pk[1], win[1], old[1])
-            c2 = _moments1(y[2], b2[2], b4[2], pk[2], win[2], old[2])
-            c3 = _moments1(y[3], b2[3], b4[3], pk[3], win[3], old[3])
-            b2 = (c0[0], c1[0], c2[0], c3[0])
-            b4 = (c0[1], c1[1], c2[1], c3[1])
-            pk = (c0[2], c1[2], c2[2], c3[2])
-            win = (c0[3], c1[3], c2[3], c3[3])
-            _put4(ring, pos, i, (c0[4], c1[4], c2[4], c3[4]))
-            pos += 1
-            if pos == m:
+        j = 0
+        while j < nb:
+            e = min(nb, j + m - pos)  # the ring wraps after sample e - 1
+            if jf >= j:
+                e = min(e, jf + 1)
+            domax = seen + 1 >= m
+            if not domax:
+                e = min(e, j + m - 1 - seen)  # samples before the first whole window
+            wrap = pos + (e - j) == m
+            # the sample at which the ring wraps takes its maximum after the fresh sum
+            ew = e - 1 if wrap else e
+            b2, b4, pk, win, mx = _moments_run(
+                ybuf, ring, j, ew, pos, i, b2, b4, pk, win, mx, domax
+            )
+            if wrap:
+                b2, b4, pk, win, mx = _moments_run(
+                    ybuf, ring, ew, e, pos + (ew - j), i, b2, b4, pk, win, mx, False
+                )
                 # a fresh sum of the window every m samples: no drift of the running update
-                pos = 0
                 w0 = w1 = w2 = w3 = 0.0
                 for r in range(m):
                     w0 += ring[r, i]
@@ -318,14 +379,18 @@ def moments_block(ybuf, nb, jf, pos0, seen0, ring, wa):  # pragma: no cover - co
                     w2 += ring[r, i + 2]
                     w3 += ring[r, i + 3]
                 win = (w0, w1, w2, w3)
-            seen += 1
-            if seen >= m:
-                mx = _max4(mx, win)
-            if j == jf:
+                if domax:
+                    mx = _max4(mx, win)
+            pos += e - j
+            seen += e - j
+            if pos == m:
+                pos = 0
+            if e - 1 == jf:
                 _put4(wa, V_T2, i, _add4(_get4(wa, V_T2, i), b2))
                 _put4(wa, V_T4, i, _add4(_get4(wa, V_T4, i), b4))
                 b2 = (0.0, 0.0, 0.0, 0.0)
                 b4 = (0.0, 0.0, 0.0, 0.0)
+            j = e
         _put4(wa, V_B2, i, b2)
         _put4(wa, V_B4, i, b4)
         _put4(wa, V_PK, i, pk)
