@@ -62,7 +62,6 @@ KERNEL_SOURCES = (
     "analysis/step.py",
     "analysis/fast.py",
     "analysis/fused.py",
-    "analysis/deferred.py",
     "analysis/contact.py",
     "analysis/contact_law.py",
     "analysis/batch_time.py",

@@ -40,31 +40,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wheelvib.analysis.batch import SystemStack
-from wheelvib.analysis.deferred import (
-    DEFER,
-    FLUSH_SAMPLES,
-    I_BLOCK,
-    I_STAT,
-    L_AB2,
-    L_APK,
-    L_AT2,
-    L_XB2,
-    L_XPK,
-    L_XT2,
-    N_IST,
-    N_LA,
-    N_WA,
-    TINY_EVERY,
-    V_B2,
-    V_B4,
-    V_MAX,
-    V_PK,
-    V_T2,
-    V_T4,
-    V_WIN,
-    flush_tiny,
-    reduce_block,
-)
 from wheelvib.analysis.fast import (
     NUMBA_AVAILABLE,
 )
@@ -75,7 +50,14 @@ from wheelvib.analysis.fused import (
     B_W_SUM2,
     B_W_SUM4,
     B_X_SUM2,
+    FLUSH_SAMPLES,
+    I_BLOCK,
+    I_POS,
+    I_SEEN,
+    I_STAT,
     N_ACC,
+    N_IST,
+    TINY_EVERY,
     W_PEAK,
     W_SUM2,
     W_SUM4,
@@ -88,6 +70,7 @@ from wheelvib.analysis.fused import (
     accumulators_from_state,
     check_chunk,
     finalize,
+    flush_tiny,
     new_metric_state,
     weighting_sections,
     window_samples,
@@ -183,70 +166,111 @@ def _lanes_core(
     xtf = xt.reshape(nl)
     vtf = vt.reshape(nl)
     anf = an.reshape(nl)
+    wv = np.zeros(nwl)
     z1 = np.empty((nsec, nwl))
     z2 = np.empty((nsec, nwl))
     ringf = ring.reshape((m, nwl))
+    z1f = z1.reshape(nsec * nwl)  # flat views for the TINY flush
+    z2f = z2.reshape(nsec * nwl)
     for s in range(nsec):
         for t in range(nwl):
             z1[s, t] = zf[s, 0].reshape(nwl)[t]
             z2[s, t] = zf[s, 1].reshape(nwl)[t]
-    # working copies of the reductions in module deferred's layout, written back at the end
-    lacc = np.empty((N_LA, nl))
-    wacc = np.empty((N_WA, nwl))
-    for i in range(n):
-        for q in range(LANES):
-            t = i * LANES + q
-            lacc[L_XPK, t] = acc[X_PEAK, i, q]
-            lacc[L_XB2, t] = acc[B_X_SUM2, i, q]
-            lacc[L_XT2, t] = acc[X_SUM2, i, q]
-            lacc[L_APK, t] = acc[A_PEAK, i, q]
-            lacc[L_AB2, t] = acc[B_A_SUM2, i, q]
-            lacc[L_AT2, t] = acc[A_SUM2, i, q]
-    goff = np.empty(nw, np.int64)  # the weighted bodies' lanes in the flat state
+    x_peak = acc[X_PEAK].copy().reshape(nl)
+    x_blk2 = acc[B_X_SUM2].copy().reshape(nl)
+    a_peak = acc[A_PEAK].copy().reshape(nl)
+    a_blk2 = acc[B_A_SUM2].copy().reshape(nl)
+    w_blk2 = np.empty(nwl)
+    w_blk4 = np.empty(nwl)
+    w_peak = np.empty(nwl)
+    w_win = np.empty(nwl)
+    w_max = np.empty(nwl)
     for w in range(nw):
-        goff[w] = wb[w] * LANES
         for q in range(LANES):
             t = w * LANES + q
-            wacc[V_B2, t] = acc[B_W_SUM2, wb[w], q]
-            wacc[V_B4, t] = acc[B_W_SUM4, wb[w], q]
-            wacc[V_T2, t] = acc[W_SUM2, wb[w], q]
-            wacc[V_T4, t] = acc[W_SUM4, wb[w], q]
-            wacc[V_PK, t] = acc[W_PEAK, wb[w], q]
-            wacc[V_WIN, t] = acc[W_WIN, wb[w], q]
-            wacc[V_MAX, t] = acc[W_WINMAX, wb[w], q]
-    xbuf = np.empty((DEFER, nl))
-    obuf = np.empty((DEFER, nl))
-    ybuf = np.empty((DEFER, nwl))
-    nbuf = 0
-    k0 = 0  # the sample of buffer row 0
-    cnt = ist[I_BLOCK]  # samples since the last block-sum flush (the TINY flush's clock)
+            w_blk2[t] = acc[B_W_SUM2, wb[w], q]
+            w_blk4[t] = acc[B_W_SUM4, wb[w], q]
+            w_peak[t] = acc[W_PEAK, wb[w], q]
+            w_win[t] = acc[W_WIN, wb[w], q]
+            w_max[t] = acc[W_WINMAX, wb[w], q]
     for k in range(U.shape[0]):
         if k > 0 or start == 0:
             predict(c, xf, vf, af, xtf, vtf, anf)
             solve_lanes(PuT, PsT, PrT, c, U, U2, k, xt, vt, r, an)
             correct(c, xf, vf, xtf, vtf, anf)
             finish(c, af, rf, anf)
-        # sample k into the block buffers, reduced every DEFER samples (module deferred)
-        for t in range(nl):
-            xbuf[nbuf, t] = xf[t]
-            obuf[nbuf, t] = out[t]
-        nbuf += 1
-        cnt += 1
-        if (cnt & (TINY_EVERY - 1)) == 0:
+        if k >= stat_from:
+            # np.maximum, not max: the builtin's branch lets LLVM drop the store of the
+            # unchanged peak, and the vectorised loop then stores with vmaskmovpd
+            # (microcoded on this AMD Zen 3: 20 % of the kernel with 13 bodies weighted);
+            # np.maximum is a select, stored unconditionally. Same value (an operand).
+            for t in range(nl):
+                xi = xf[t]
+                yi = out[t]
+                x_peak[t] = np.maximum(x_peak[t], abs(xi))
+                x_blk2[t] += xi * xi
+                a_peak[t] = np.maximum(a_peak[t], abs(yi))
+                a_blk2[t] += yi * yi
+            ist[I_STAT] += 1
+        if nsec > 0:
+            for w in range(nw):
+                o = wb[w] * LANES
+                for q in range(LANES):
+                    wv[w * LANES + q] = out[o + q]
+            for s in range(nsec):
+                b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
+                for t in range(nwl):
+                    xc = wv[t]
+                    y = b0 * xc + z1[s, t]
+                    z1[s, t] = b1 * xc - a1 * y + z2[s, t]
+                    z2[s, t] = b2 * xc - a2 * y
+                    wv[t] = y
+            pos = ist[I_POS]
+            for t in range(nwl):
+                y = wv[t]
+                sq = y * y
+                w_blk2[t] += sq
+                w_blk4[t] += sq * sq
+                w_peak[t] = np.maximum(w_peak[t], abs(y))
+                w_win[t] += sq - ringf[pos, t]
+                ringf[pos, t] = sq
+            pos += 1
+            if pos == m:
+                pos = 0
+                for t in range(nwl):
+                    w_win[t] = 0.0
+                for j in range(m):
+                    for t in range(nwl):
+                        w_win[t] += ringf[j, t]
+            ist[I_POS] = pos
+            ist[I_SEEN] += 1
+            if ist[I_SEEN] >= m:
+                for t in range(nwl):
+                    w_max[t] = np.maximum(w_max[t], w_win[t])
+        ist[I_BLOCK] += 1
+        if (ist[I_BLOCK] & (TINY_EVERY - 1)) == 0:
             flush_tiny(xf)
             flush_tiny(vf)
             flush_tiny(af)
             flush_tiny(rf)
-        if cnt == FLUSH_SAMPLES:
-            cnt = 0
-        if nbuf == DEFER:
-            js = max(stat_from - k0, 0)
-            reduce_block(xbuf, obuf, nbuf, js, ist, sos, goff, ybuf, z1, z2, ringf, lacc, wacc)
-            nbuf = 0
-            k0 = k + 1
-    if nbuf > 0:
-        js = max(stat_from - k0, 0)
-        reduce_block(xbuf, obuf, nbuf, js, ist, sos, goff, ybuf, z1, z2, ringf, lacc, wacc)
+            flush_tiny(z1f)
+            flush_tiny(z2f)
+        if ist[I_BLOCK] == FLUSH_SAMPLES:
+            for i in range(n):
+                for q in range(LANES):
+                    acc[X_SUM2, i, q] += x_blk2[i * LANES + q]
+                    acc[A_SUM2, i, q] += a_blk2[i * LANES + q]
+            for t in range(nl):
+                x_blk2[t] = 0.0
+                a_blk2[t] = 0.0
+            for w in range(nw):
+                for q in range(LANES):
+                    acc[W_SUM2, wb[w], q] += w_blk2[w * LANES + q]
+                    acc[W_SUM4, wb[w], q] += w_blk4[w * LANES + q]
+            for t in range(nwl):
+                w_blk2[t] = 0.0
+                w_blk4[t] = 0.0
+            ist[I_BLOCK] = 0
     for s in range(nsec):
         for w in range(nw):
             for q in range(LANES):
@@ -255,22 +279,18 @@ def _lanes_core(
     for i in range(n):
         for q in range(LANES):
             t = i * LANES + q
-            acc[X_PEAK, i, q] = lacc[L_XPK, t]
-            acc[B_X_SUM2, i, q] = lacc[L_XB2, t]
-            acc[X_SUM2, i, q] = lacc[L_XT2, t]
-            acc[A_PEAK, i, q] = lacc[L_APK, t]
-            acc[B_A_SUM2, i, q] = lacc[L_AB2, t]
-            acc[A_SUM2, i, q] = lacc[L_AT2, t]
+            acc[X_PEAK, i, q] = x_peak[t]
+            acc[B_X_SUM2, i, q] = x_blk2[t]
+            acc[A_PEAK, i, q] = a_peak[t]
+            acc[B_A_SUM2, i, q] = a_blk2[t]
     for w in range(nw):
         for q in range(LANES):
             t = w * LANES + q
-            acc[B_W_SUM2, wb[w], q] = wacc[V_B2, t]
-            acc[B_W_SUM4, wb[w], q] = wacc[V_B4, t]
-            acc[W_SUM2, wb[w], q] = wacc[V_T2, t]
-            acc[W_SUM4, wb[w], q] = wacc[V_T4, t]
-            acc[W_PEAK, wb[w], q] = wacc[V_PK, t]
-            acc[W_WIN, wb[w], q] = wacc[V_WIN, t]
-            acc[W_WINMAX, wb[w], q] = wacc[V_MAX, t]
+            acc[B_W_SUM2, wb[w], q] = w_blk2[t]
+            acc[B_W_SUM4, wb[w], q] = w_blk4[t]
+            acc[W_PEAK, wb[w], q] = w_peak[t]
+            acc[W_WIN, wb[w], q] = w_win[t]
+            acc[W_WINMAX, wb[w], q] = w_max[t]
 
 
 _lanes_core = njit_contract(_lanes_core)

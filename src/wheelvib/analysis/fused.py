@@ -79,33 +79,6 @@ from wheelvib.analysis.contact_law import (
     record_flush,
     record_statistics,
 )
-from wheelvib.analysis.deferred import (
-    DEFER,
-    FLUSH_SAMPLES,
-    I_BLOCK,
-    I_SEEN,
-    I_STAT,
-    L_AB2,
-    L_APK,
-    L_AT2,
-    L_XB2,
-    L_XPK,
-    L_XT2,
-    N_IST,
-    N_LA,
-    N_WA,
-    TINY,
-    TINY_EVERY,
-    V_B2,
-    V_B4,
-    V_MAX,
-    V_PK,
-    V_T2,
-    V_T4,
-    V_WIN,
-    flush_tiny,
-    reduce_block,
-)
 from wheelvib.analysis.fast import (
     NUMBA_AVAILABLE,
     NewmarkKernel,
@@ -119,7 +92,7 @@ from wheelvib.analysis.timestep import check_time_step
 from wheelvib.comfort.weighting import min_record_rate_hz, min_sample_rate_hz, weighting_sos
 from wheelvib.errors import InputDataError, ParameterError
 from wheelvib.excitation.base import WheelInputs
-from wheelvib.jit import njit_contract, warn_fallback
+from wheelvib.jit import njit_contract, njit_inline, warn_fallback
 from wheelvib.model.assembly import SystemMatrices
 from wheelvib.model.topology import Model
 
@@ -138,22 +111,126 @@ __all__ = [
     "window_samples",
 ]
 
-# FLUSH_SAMPLES, TINY, TINY_EVERY and the integer state's entries (I_POS, I_SEEN, I_STAT,
-# I_BLOCK, N_IST) are module deferred's (re-exported here)
+#: Samples summed into the block accumulators before they are added to the totals.
+FLUSH_SAMPLES = 1024
+#: State values (x, v, a, r, filter states) below this magnitude are set to zero every
+#: TINY_EVERY samples. A response that decays on a flat stretch of road would otherwise
+#: sink into subnormal numbers (below 2.2e-308), whose arithmetic is ~100x slower; 1e-60
+#: keeps every square and fourth power of the reductions normal (1e-240), and changes the
+#: metrics by nothing representable (a change of at most 1e-60 in a state of a stable
+#: linear system). Not a physical threshold: 1e-60 (SI units) is far below any resolution.
+TINY = 1e-60
+TINY_EVERY = 16  # a power of two dividing FLUSH_SAMPLES
+
 # rows of the float accumulator array (n_acc, npad)
 W_SUM2, W_SUM4, W_PEAK, W_WIN, W_WINMAX = 0, 1, 2, 3, 4
 X_PEAK, X_SUM2, A_PEAK, A_SUM2 = 5, 6, 7, 8
 B_W_SUM2, B_W_SUM4, B_X_SUM2, B_A_SUM2 = 9, 10, 11, 12
 N_ACC = 13
+# entries of the integer state (n_ist,)
+I_POS, I_SEEN, I_STAT, I_BLOCK = 0, 1, 2, 3
+N_IST = 4
 
 
 # ----------------------------------------------------------------------------- kernels
-# The weighting and reductions run per block of DEFER samples (module
-# wheelvib.analysis.deferred): the step loop writes each sample's x and output acceleration
-# into two small buffers, and every DEFER samples (and at the end of the chunk)
-# ``reduce_block`` runs the statistics, the Wk sections and the moments over time with their
-# state in registers. Per lane the operations and their order are those of the per-sample
-# loop (bit for bit the same values).
+# The per-sample reductions, four lanes at a time (npad is a multiple of step.BLOCK = 16).
+# Each helper reads every value it needs into scalars before it writes anything, holds no
+# ``if`` (module step, "Why the step was slow": a branch in an inlined helper taking arrays
+# leaves reference counts in every step) and runs a loop of fixed length: the SLP
+# vectoriser packs the four lanes, without the runtime alias checks and scalar remainders
+# of a loop over npad. Per lane the operations and their order are those of the loops they
+# replace (bit for bit the same values).
+@njit_inline
+def _tiny1(z):  # pragma: no cover - compiled
+    """z, or +0.0 where |z| < TINY, without a branch: (|z| >= TINY) z + 0.0 is z itself for
+    every other z (inf and NaN included) and +0.0 (never -0.0) for the flushed ones: the
+    value ``if abs(z) < TINY: z = 0.0`` gives."""
+    return (abs(z) >= TINY) * z + 0.0
+
+
+@njit_inline
+def flush_tiny(z):  # pragma: no cover - compiled
+    """z[i] = 0.0 where |z[i]| < TINY (``z`` 1-D), branch-free (:func:`_tiny1`): stored
+    unconditionally, so a vectorised loop needs no masked stores (``vmaskmovpd``,
+    microcoded on AMD Zen 3), and the inlined helper holds no ``if``, so it leaves no
+    reference count in the loop (module step, "Why the step was slow")."""
+    for i in range(z.shape[0]):
+        z[i] = _tiny1(z[i])
+
+
+@njit_inline
+def _section1(xc, z1, z2, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
+    """One second-order section, direct form II transposed as ``scipy.signal.sosfilt``:
+    (y, new z1, new z2) of input xc and state (z1, z2)."""
+    y = b0 * xc + z1
+    return y, b1 * xc - a1 * y + z2, b2 * xc - a2 * y
+
+
+@njit_inline
+def _moments1(y, b2, b4, pk, win, old):  # pragma: no cover - compiled
+    """a_w^2 and a_w^4 block sums, peak |a_w| and the running window sum (with the square
+    ``old`` leaving the window) after the weighted value y; also returns y^2."""
+    sq = y * y
+    return b2 + sq, b4 + sq * sq, max(pk, abs(y)), win + (sq - old), sq
+
+
+@njit_inline
+def _weigh4(out, sos, z1, z2, ring, pos, wb2, wb4, wpk, wwin, i):  # pragma: no cover
+    """Lanes i .. i + 3 of one sample: the weighting sections (``sos``, states ``z1``,
+    ``z2`` (n_sec, npad)) on out[i:i+4], then a_w^2, a_w^4, peak |a_w| and the running
+    window sum into ``wb2``, ``wb4``, ``wpk``, ``wwin``, the squares into ring[pos]."""
+    y0, y1, y2, y3 = out[i], out[i + 1], out[i + 2], out[i + 3]
+    for s in range(sos.shape[0]):
+        b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
+        p0, p1, p2, p3 = z1[s, i], z1[s, i + 1], z1[s, i + 2], z1[s, i + 3]
+        q0, q1, q2, q3 = z2[s, i], z2[s, i + 1], z2[s, i + 2], z2[s, i + 3]
+        y0, p0, q0 = _section1(y0, p0, q0, b0, b1, b2, a1, a2)
+        y1, p1, q1 = _section1(y1, p1, q1, b0, b1, b2, a1, a2)
+        y2, p2, q2 = _section1(y2, p2, q2, b0, b1, b2, a1, a2)
+        y3, p3, q3 = _section1(y3, p3, q3, b0, b1, b2, a1, a2)
+        z1[s, i], z1[s, i + 1], z1[s, i + 2], z1[s, i + 3] = p0, p1, p2, p3
+        z2[s, i], z2[s, i + 1], z2[s, i + 2], z2[s, i + 3] = q0, q1, q2, q3
+    r0, r1, r2, r3 = ring[pos, i], ring[pos, i + 1], ring[pos, i + 2], ring[pos, i + 3]
+    c0 = _moments1(y0, wb2[i], wb4[i], wpk[i], wwin[i], r0)
+    c1 = _moments1(y1, wb2[i + 1], wb4[i + 1], wpk[i + 1], wwin[i + 1], r1)
+    c2 = _moments1(y2, wb2[i + 2], wb4[i + 2], wpk[i + 2], wwin[i + 2], r2)
+    c3 = _moments1(y3, wb2[i + 3], wb4[i + 3], wpk[i + 3], wwin[i + 3], r3)
+    wb2[i], wb2[i + 1], wb2[i + 2], wb2[i + 3] = c0[0], c1[0], c2[0], c3[0]
+    wb4[i], wb4[i + 1], wb4[i + 2], wb4[i + 3] = c0[1], c1[1], c2[1], c3[1]
+    wpk[i], wpk[i + 1], wpk[i + 2], wpk[i + 3] = c0[2], c1[2], c2[2], c3[2]
+    wwin[i], wwin[i + 1], wwin[i + 2], wwin[i + 3] = c0[3], c1[3], c2[3], c3[3]
+    ring[pos, i], ring[pos, i + 1], ring[pos, i + 2], ring[pos, i + 3] = c0[4], c1[4], c2[4], c3[4]
+
+
+@njit_inline
+def _stat1(xi, yi, xp, x2, ap, a2):  # pragma: no cover - compiled
+    """Peak |x|, sum of x^2, peak |a|, sum of a^2 after the sample (x, a) = (xi, yi)."""
+    return max(xp, abs(xi)), x2 + xi * xi, max(ap, abs(yi)), a2 + yi * yi
+
+
+@njit_inline
+def _stat4(x, out, xpk, xb2, apk, ab2, i):  # pragma: no cover - compiled
+    """:func:`_stat1` of lanes i .. i + 3 into ``xpk``, ``xb2``, ``apk``, ``ab2``."""
+    c0 = _stat1(x[i], out[i], xpk[i], xb2[i], apk[i], ab2[i])
+    c1 = _stat1(x[i + 1], out[i + 1], xpk[i + 1], xb2[i + 1], apk[i + 1], ab2[i + 1])
+    c2 = _stat1(x[i + 2], out[i + 2], xpk[i + 2], xb2[i + 2], apk[i + 2], ab2[i + 2])
+    c3 = _stat1(x[i + 3], out[i + 3], xpk[i + 3], xb2[i + 3], apk[i + 3], ab2[i + 3])
+    xpk[i], xpk[i + 1], xpk[i + 2], xpk[i + 3] = c0[0], c1[0], c2[0], c3[0]
+    xb2[i], xb2[i + 1], xb2[i + 2], xb2[i + 3] = c0[1], c1[1], c2[1], c3[1]
+    apk[i], apk[i + 1], apk[i + 2], apk[i + 3] = c0[2], c1[2], c2[2], c3[2]
+    ab2[i], ab2[i + 1], ab2[i + 2], ab2[i + 3] = c0[3], c1[3], c2[3], c3[3]
+
+
+@njit_inline
+def _max4(wmax, wwin, i):  # pragma: no cover - compiled
+    """wmax[i:i+4] = max(wmax, wwin) lane by lane."""
+    m0 = max(wmax[i], wwin[i])
+    m1 = max(wmax[i + 1], wwin[i + 1])
+    m2 = max(wmax[i + 2], wwin[i + 2])
+    m3 = max(wmax[i + 3], wwin[i + 3])
+    wmax[i], wmax[i + 1], wmax[i + 2], wmax[i + 3] = m0, m1, m2, m3
+
+
 def _fused_core(
     PuT, PsT, PrT, c, U, U2, start, x, v, a, r, sos, zf, ring, acc, ist, stat_from,
     Aout, el_int, el_num, McT, Dm, active, g, w, stats, prev, diag,
@@ -188,6 +265,7 @@ def _fused_core(
     hht = c[STEP_ALPHA] != 0.0
     out = r if hht else a  # the acceleration written out (module fast)
     nsec = sos.shape[0]
+    m = ring.shape[0]
     ne = el_int.shape[0]
     wa = Aout.shape[0] > 0
     q = Aout.shape[1]
@@ -206,37 +284,25 @@ def _fused_core(
     if ne > 0 and start == 1:
         element_values(x, v, U, U2, 0, el_int, el_num, w)
         record_statistics(0, True, x, U, active, w, el_int, el_num, stats, prev)
-    # working copies of the reductions and the filter state (module deferred's layout),
-    # written back at the end
+    # working copies of the reductions and the filter state (separate arrays, which the
+    # compiler can keep apart from the step's arrays); written back at the end
     z1 = np.empty((nsec, npad))
     z2 = np.empty((nsec, npad))
     for s in range(nsec):
         for i in range(npad):
             z1[s, i] = zf[s, 0, i]
             z2[s, i] = zf[s, 1, i]
-    lacc = np.empty((N_LA, npad))
-    wacc = np.empty((N_WA, npad))
-    for i in range(npad):
-        lacc[L_XPK, i] = acc[X_PEAK, i]
-        lacc[L_XB2, i] = acc[B_X_SUM2, i]
-        lacc[L_XT2, i] = acc[X_SUM2, i]
-        lacc[L_APK, i] = acc[A_PEAK, i]
-        lacc[L_AB2, i] = acc[B_A_SUM2, i]
-        lacc[L_AT2, i] = acc[A_SUM2, i]
-        wacc[V_B2, i] = acc[B_W_SUM2, i]
-        wacc[V_B4, i] = acc[B_W_SUM4, i]
-        wacc[V_T2, i] = acc[W_SUM2, i]
-        wacc[V_T4, i] = acc[W_SUM4, i]
-        wacc[V_PK, i] = acc[W_PEAK, i]
-        wacc[V_WIN, i] = acc[W_WIN, i]
-        wacc[V_MAX, i] = acc[W_WINMAX, i]
-    goff = np.arange(nq) * 4  # every lane group is weighted, from its own lanes
-    xbuf = np.empty((DEFER, npad))
-    obuf = np.empty((DEFER, npad))
-    ybuf = np.empty((DEFER, npad))
-    nbuf = 0
-    k0 = 0  # the sample of buffer row 0
-    cnt = ist[I_BLOCK]  # samples since the last block-sum flush (the TINY flush's clock)
+    z1f = z1.reshape(nsec * npad)  # flat views for the TINY flush
+    z2f = z2.reshape(nsec * npad)
+    x_peak = acc[X_PEAK].copy()
+    x_blk2 = acc[B_X_SUM2].copy()
+    a_peak = acc[A_PEAK].copy()
+    a_blk2 = acc[B_A_SUM2].copy()
+    w_blk2 = acc[B_W_SUM2].copy()
+    w_blk4 = acc[B_W_SUM4].copy()
+    w_peak = acc[W_PEAK].copy()
+    w_win = acc[W_WIN].copy()
+    w_max = acc[W_WINMAX].copy()
     for k in range(U.shape[0]):
         if k > 0 or start == 0:
             # ---- the step (module step); the contact hook between corrector and finish
@@ -263,30 +329,53 @@ def _fused_core(
         if wa:
             for i in range(q):
                 Aout[k, i] = out[i]
-        # ---- sample k into the block buffers (reduced every DEFER samples, module deferred)
-        for i in range(npad):
-            xbuf[nbuf, i] = x[i]
-            obuf[nbuf, i] = out[i]
-        nbuf += 1
-        cnt += 1
-        if (cnt & (TINY_EVERY - 1)) == 0:
+        # ---- sample k: peak and sum of squares of x and a
+        if k >= stat_from:
+            for i4 in range(nq):
+                _stat4(x, out, x_peak, x_blk2, a_peak, a_blk2, 4 * i4)
+            ist[I_STAT] += 1
+        if nsec > 0:
+            # ---- frequency weighting, direct form II transposed as scipy.signal.sosfilt,
+            # ---- then a_w^2, a_w^4, peak |a_w|, running window sum of a_w^2
+            pos = ist[I_POS]
+            for i4 in range(nq):
+                _weigh4(out, sos, z1, z2, ring, pos, w_blk2, w_blk4, w_peak, w_win, 4 * i4)
+            pos += 1
+            if pos == m:
+                # a fresh sum of the window every m samples: no drift of the running update
+                pos = 0
+                for i in range(npad):
+                    w_win[i] = 0.0
+                for j in range(m):
+                    for i in range(npad):
+                        w_win[i] += ring[j, i]
+            ist[I_POS] = pos
+            ist[I_SEEN] += 1
+            if ist[I_SEEN] >= m:
+                for i4 in range(nq):
+                    _max4(w_max, w_win, 4 * i4)
+        ist[I_BLOCK] += 1
+        if (ist[I_BLOCK] & (TINY_EVERY - 1)) == 0:
             # values below TINY are set to zero: a response decaying on a flat road would
-            # otherwise reach subnormal numbers, whose arithmetic is ~100x slower (the
-            # filter states likewise, in reduce_block, after the same samples)
+            # otherwise reach subnormal numbers, whose arithmetic is ~100x slower
             flush_tiny(x)
             flush_tiny(v)
             flush_tiny(a)
             flush_tiny(r)
-        if cnt == FLUSH_SAMPLES:
-            cnt = 0
-        if nbuf == DEFER:
-            js = max(stat_from - k0, 0)
-            reduce_block(xbuf, obuf, nbuf, js, ist, sos, goff, ybuf, z1, z2, ring, lacc, wacc)
-            nbuf = 0
-            k0 = k + 1
-    if nbuf > 0:
-        js = max(stat_from - k0, 0)
-        reduce_block(xbuf, obuf, nbuf, js, ist, sos, goff, ybuf, z1, z2, ring, lacc, wacc)
+            flush_tiny(z1f)
+            flush_tiny(z2f)
+        if ist[I_BLOCK] == FLUSH_SAMPLES:
+            # block sums into the totals (bounded rounding growth of long sums)
+            for i in range(npad):
+                acc[W_SUM2, i] += w_blk2[i]
+                acc[W_SUM4, i] += w_blk4[i]
+                acc[X_SUM2, i] += x_blk2[i]
+                acc[A_SUM2, i] += a_blk2[i]
+                w_blk2[i] = 0.0
+                w_blk4[i] = 0.0
+                x_blk2[i] = 0.0
+                a_blk2[i] = 0.0
+            ist[I_BLOCK] = 0
     if kb > 0:
         record_flush(kb, ebuf, stats, prev)
     for s in range(nsec):
@@ -294,19 +383,15 @@ def _fused_core(
             zf[s, 0, i] = z1[s, i]
             zf[s, 1, i] = z2[s, i]
     for i in range(npad):
-        acc[X_PEAK, i] = lacc[L_XPK, i]
-        acc[B_X_SUM2, i] = lacc[L_XB2, i]
-        acc[X_SUM2, i] = lacc[L_XT2, i]
-        acc[A_PEAK, i] = lacc[L_APK, i]
-        acc[B_A_SUM2, i] = lacc[L_AB2, i]
-        acc[A_SUM2, i] = lacc[L_AT2, i]
-        acc[B_W_SUM2, i] = wacc[V_B2, i]
-        acc[B_W_SUM4, i] = wacc[V_B4, i]
-        acc[W_SUM2, i] = wacc[V_T2, i]
-        acc[W_SUM4, i] = wacc[V_T4, i]
-        acc[W_PEAK, i] = wacc[V_PK, i]
-        acc[W_WIN, i] = wacc[V_WIN, i]
-        acc[W_WINMAX, i] = wacc[V_MAX, i]
+        acc[X_PEAK, i] = x_peak[i]
+        acc[B_X_SUM2, i] = x_blk2[i]
+        acc[A_PEAK, i] = a_peak[i]
+        acc[B_A_SUM2, i] = a_blk2[i]
+        acc[B_W_SUM2, i] = w_blk2[i]
+        acc[B_W_SUM4, i] = w_blk4[i]
+        acc[W_PEAK, i] = w_peak[i]
+        acc[W_WIN, i] = w_win[i]
+        acc[W_WINMAX, i] = w_max[i]
 
 
 _fused_core = njit_contract(_fused_core)
