@@ -332,3 +332,23 @@ def test_decaying_response_is_flushed_to_zero_not_subnormal(paper_model):
     # normal numbers; none is subnormal
     zf = stream._zf
     assert np.all((zf == 0.0) | (np.abs(zf) >= fused.TINY))
+
+
+def test_flush_tiny_is_the_branch_it_replaces_bit_for_bit():
+    """The branch-free TINY flush (one helper for the fused and the lanes kernel) gives
+    exactly what ``if abs(z) < TINY: z = 0.0`` gave: +0.0 (not -0.0) for the flushed
+    values, every other value (inf and NaN included) unchanged, bit for bit; compiled and
+    interpreted alike."""
+    tiny = fused.TINY
+    z = np.array(
+        [-1e-70, 1e-70, -0.0, 0.0, 5e-324, -tiny / 2, tiny, -tiny, 2 * tiny, -1.5,
+         3e300, np.inf, -np.inf, np.nan]
+    )  # fmt: skip
+    want = z.copy()
+    for i in range(z.size):  # the loop the helper replaced
+        if abs(want[i]) < tiny:
+            want[i] = 0.0
+    for flush in (fused.flush_tiny, getattr(fused.flush_tiny, "py_func", fused.flush_tiny)):
+        got = z.copy()
+        flush(got)
+        np.testing.assert_array_equal(got.view(np.int64), want.view(np.int64))
