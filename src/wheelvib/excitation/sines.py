@@ -90,17 +90,68 @@ def sine_inputs(
     if a.shape != (len(model.inputs),) or ph.shape != a.shape:
         raise ParameterError(f"expected {len(model.inputs)} amplitudes and phases")
     w = 2 * np.pi * frequency_hz
-    arg = w * t[:, None] + ph[None, :]
+    d, v = _sine_values(w, dt_s, a, ph, 0, t.size)
     return WheelInputs(
         time_s=t,
-        displacement_m=a * np.sin(arg),
-        velocity_m_s=a * w * np.cos(arg),
+        displacement_m=d,
+        velocity_m_s=v,
         input_names=model.input_names,
         description=f"sine {frequency_hz:g} Hz, amplitudes "
         + ", ".join(f"{x * 1e3:g}" for x in a)
         + " mm",
         dt_s=dt_s,
     )
+
+
+#: Samples per anchor of :func:`_sine_values` (a power of two: every chunk size of the
+#: streamed route that is a multiple of it starts on an anchor).
+SINE_ANCHOR_SAMPLES = 256
+
+
+def _sine_values(
+    w: float, dt_s: float, a: np.ndarray, ph: np.ndarray, k0: int, k1: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """y0_p = A_p sin(w t_k + phi_p) and y0'_p = A_p w cos(w t_k + phi_p) for samples
+    k0 <= k < k1 (t_k = k dt), shape (k1 - k0, m), C order.
+
+    Two transcendentals per anchor and distinct phase, none per sample: the samples are
+    cut into blocks of :data:`SINE_ANCHOR_SAMPLES` = K aligned on the global sample index
+    (k = b K + j), and by angle addition
+
+        sin(theta_b + psi_j) = sin(theta_b) cos(psi_j) + cos(theta_b) sin(psi_j),
+        cos(theta_b + psi_j) = cos(theta_b) cos(psi_j) - sin(theta_b) sin(psi_j),
+
+    with theta_b = w (b K dt) + phi_p (the anchor's argument formed exactly as the
+    sample-by-sample formula forms it: the anchor samples are that formula's, bit for bit)
+    and the table psi_j = w (j dt), j < K, evaluated once. Nothing recurs, so the error
+    does not grow along the record: each value is within a few ulp of the amplitude of
+    sin evaluated at theta_b + psi_j, and theta_b + psi_j differs from the exact argument
+    w k dt + phi_p by the rounding of theta_b and psi_j, about eps |w t_k + phi_p|, i.e.
+    the rounding the sample-by-sample argument fl(w fl(k dt)) + phi_p has itself. The
+    bound tested (``tests/excitation/test_sine_anchors.py``), against both that formula and
+    an extended-precision reference: |difference| <= A_p eps (4 |w t_k + phi_p| + 16)
+    (2e-13 A_p after 2 min at 2 Hz). The blocks are aligned on the global index, so
+    chunks of any size and the whole record give the same numbers bit for bit.
+    """
+    K = SINE_ANCHOR_SAMPLES
+    b0, b1 = k0 // K, -(-k1 // K)
+    psi = w * (dt_s * np.arange(K))
+    st, ct = np.sin(psi), np.cos(psi)
+    phases, column = np.unique(ph, return_inverse=True)
+    theta = w * (dt_s * (K * np.arange(b0, b1, dtype=np.int64)))[:, None] + phases[None, :]
+    sa, ca = np.sin(theta), np.cos(theta)
+    lo, hi = k0 - b0 * K, k1 - b0 * K
+    n, m = k1 - k0, a.size
+    d, v = np.empty((n, m)), np.empty((n, m))
+    aw = a * w
+    for p in range(phases.size):
+        s_p, c_p = sa[:, p, None], ca[:, p, None]
+        sin = (s_p * ct + c_p * st).ravel()[lo:hi]
+        cos = (c_p * ct - s_p * st).ravel()[lo:hi]
+        for j in np.flatnonzero(column == p):
+            np.multiply(sin, a[j], out=d[:, j])
+            np.multiply(cos, aw[j], out=v[:, j])
+    return d, v
 
 
 def sine_chunks(
@@ -115,7 +166,8 @@ def sine_chunks(
     """The record of :func:`wheelvib.excitation.sines.sine_inputs`, generated chunk by chunk.
 
     y0_p(t) = A_p sin(omega t + phi_p), y0'_p = A_p omega cos(omega t + phi_p), with
-    t_k = k dt computed exactly as ``sine_inputs`` does, so the samples are identical.
+    t_k = k dt, computed as ``sine_inputs`` does (:func:`_sine_values`, anchors on the global
+    sample index), so the samples are identical bit for bit.
     """
     if not (math.isfinite(frequency_hz) and frequency_hz > 0):
         raise ParameterError(f"sine frequency must be > 0 Hz, got {frequency_hz:g}")
@@ -136,19 +188,12 @@ def sine_chunks(
     if a.shape != (len(model.inputs),) or ph.shape != a.shape:
         raise ParameterError(f"expected {len(model.inputs)} amplitudes and phases")
     w = 2 * np.pi * frequency_hz
-    # inputs sharing a phase share sin and cos (the same arguments, so the same numbers):
-    # the transcendental functions are most of the cost of a chunk
-    phases, column = np.unique(ph, return_inverse=True)
     for k0, k1 in chunk_ranges(N, int(chunk_samples)):
-        t = dt_s * np.arange(k0, k1)
-        arg = w * t[:, None] + phases[None, :]
-        sin, cos = np.sin(arg), np.cos(arg)
-        if phases.size > 1:
-            sin, cos = sin[:, column], cos[:, column]
+        d, v = _sine_values(w, dt_s, a, ph, k0, k1)
         yield WheelInputs(
-            t,
-            a * sin,
-            a * w * cos,
+            dt_s * np.arange(k0, k1),
+            d,
+            v,
             model.input_names,
             f"sine {frequency_hz:g} Hz",
             dt_s=dt_s,
