@@ -305,19 +305,62 @@ def envelope(
         raise ParameterError(
             f"wheel radius {R:g} m is {m} grid steps of dx = {dx_m:g} m; use a coarser grid"
         )
-    if _envelope_compiled is None or m == 0:
-        best, best_u = _envelope_reference(h, float(dx_m), R, m)
-    else:
-        padded = np.concatenate([np.full(m, h[0]), h, np.full(m, h[-1])])
-        # sqrt(max(R^2 - u^2, 0)) at u = j dx, elementwise as the scan computes it (IEEE
-        # operations, correctly rounded square root: the same numbers)
-        u = np.arange(m + 1) * float(dx_m)
-        rise = np.sqrt(np.maximum(R * R - u * u, 0.0))
-        best = np.empty(h.size)
-        best_u = np.empty(h.size)
-        _envelope_compiled(padded, h.size, m, R, rise, float(dx_m), best, best_u)
-    centre = best - R
-    slope = best_u / np.sqrt(np.maximum(R * R - best_u**2, (1e-6 * R) ** 2))
+    if m == 0:
+        best, best_u = h + R, np.zeros(h.size)
+        centre = best - R
+        slope = best_u / np.sqrt(np.maximum(R * R - best_u**2, (1e-6 * R) ** 2))
+        return centre, slope, best_u
+    return _envelope_scan(h, float(dx_m), R, m)
+
+
+def _uneven_intervals(h: np.ndarray, m: int) -> list[tuple[int, int]]:
+    """The intervals [a, b) of the points of ``h`` whose window h[i - m .. i + m] (the ends
+    continued with the end values, as :func:`envelope` does) is not level: every point
+    within m of a change of height, merged."""
+    change = np.flatnonzero(h[1:] != h[:-1])  # h[c] != h[c + 1] (NaN: a change)
+    if change.size == 0:
+        return []
+    # the window of i holds both c and c + 1 for c - m + 1 <= i <= c + m
+    lo = np.maximum(change - (m - 1), 0)
+    hi = np.minimum(change + (m + 1), h.size)
+    new = np.flatnonzero(lo[1:] > hi[:-1]) + 1  # a gap before interval k
+    starts = np.concatenate([[0], new])
+    ends = np.concatenate([new - 1, [lo.size - 1]])
+    return list(zip(lo[starts].tolist(), hi[ends].tolist(), strict=True))
+
+
+def _envelope_scan(h: np.ndarray, dx_m: float, R: float, m: int):
+    """The scan (m >= 1), evaluated only where the road is not level
+    within one radius. Where the window h[i - m .. i + m] is level at L, every other
+    candidate L + sqrt(R^2 - u^2) is lower than the contact under the centre, L + R, by
+    at least R - sqrt(R^2 - dx^2) >> :data:`TIE_M`: the scan keeps (L + R, u = 0). The
+    others are evaluated on their intervals with a margin of m points (each point reads
+    its window only; the ends of the profile stay its ends), so the result is the whole
+    scan's bit for bit (tested) at a cost that grows with the uneven stretches only.
+    Returns (centre, slope, contact offset) as :func:`envelope`: on level windows
+    (L + R) - R, 0 / R = 0 and 0, the numbers the formulas give there."""
+    centre = h + R
+    centre -= R
+    slope = np.zeros(h.size)
+    best_u = np.zeros(h.size)
+    for a, b in _uneven_intervals(h, m):
+        s0, s1 = max(0, a - m), min(h.size, b + m)
+        sub = h[s0:s1]
+        if _envelope_compiled is None:
+            bs, us = _envelope_reference(sub, dx_m, R, m)
+        else:
+            padded = np.concatenate([np.full(m, sub[0]), sub, np.full(m, sub[-1])])
+            # sqrt(max(R^2 - u^2, 0)) at u = j dx, elementwise as the scan computes it
+            # (IEEE operations, correctly rounded square root: the same numbers)
+            u = np.arange(m + 1) * dx_m
+            rise = np.sqrt(np.maximum(R * R - u * u, 0.0))
+            bs = np.empty(sub.size)
+            us = np.empty(sub.size)
+            _envelope_compiled(padded, sub.size, m, R, rise, dx_m, bs, us)
+        bu = us[a - s0 : b - s0]
+        centre[a:b] = bs[a - s0 : b - s0] - R
+        slope[a:b] = bu / np.sqrt(np.maximum(R * R - bu**2, (1e-6 * R) ** 2))
+        best_u[a:b] = bu
     return centre, slope, best_u
 
 

@@ -562,9 +562,43 @@ class _SpatialPlan:
             self.x0 = -L - self.pad * dx
         self.halo = int(math.ceil(r_max / dx)) + 2
         self.heights = heights
+        # the samples at which some wheel is within reach of where the road is not zero
+        # (heights.support_m, given by the events): elsewhere every wheel's input is 0
+        support = getattr(heights, "support_m", None)
+        self.live = None
+        if support is not None:
+            lo, hi = support
+            reach = r_max + (self.halo + 4) * dx
+            lags = np.asarray(layout.lag_m, float)
+            a = (lo - reach + float(lags.min())) / step if math.isfinite(lo) else -math.inf
+            b = (hi + reach + float(lags.max())) / step if math.isfinite(hi) else math.inf
+            self.live = (
+                max(0, math.floor(a) - 2) if math.isfinite(a) else 0,
+                min(self.n_t, math.ceil(b) + 3) if math.isfinite(b) else self.n_t,
+            )
 
     def block(self, i0: int, i1: int) -> tuple[np.ndarray, np.ndarray]:
-        """(displacement, velocity), each (i1 - i0, m), at time samples i0 ... i1 - 1."""
+        """(displacement, velocity), each (i1 - i0, m), at time samples i0 ... i1 - 1.
+
+        Samples where no wheel is within reach of the support of the heights (the events'
+        extent, ``heights.support_m``) are 0, the numbers the envelope gives there (the
+        centre over a level road at 0 is (0 + R) - R = 0, its slope 0 / R): they are
+        filled, not computed; the others are computed as by :meth:`_block_all`."""
+        if self.live is None:
+            return self._block_all(i0, i1)
+        a, b = max(i0, self.live[0]), min(i1, self.live[1])
+        n = len(self.layout.input_names)
+        if a >= b:
+            return np.zeros((i1 - i0, n)), np.zeros((i1 - i0, n))
+        if a == i0 and b == i1:
+            return self._block_all(i0, i1)
+        disp, vel = np.zeros((i1 - i0, n)), np.zeros((i1 - i0, n))
+        disp[a - i0 : b - i0], vel[a - i0 : b - i0] = self._block_all(a, b)
+        return disp, vel
+
+    def _block_all(self, i0: int, i1: int) -> tuple[np.ndarray, np.ndarray]:
+        """(displacement, velocity), each (i1 - i0, m), at time samples i0 ... i1 - 1,
+        every sample computed (grid, heights, envelopes)."""
         lay, v, dx, m = self.layout, self.v, self.dx, self.m
         t = self.dt_s * np.arange(i0, i1)
         if self.exact:
@@ -883,6 +917,7 @@ def _check_events(model: Model, events: Sequence[RoadEvent]):
             dh += b
         return h, h, dh, dh
 
+    heights.support_m = _events_support(events)
     smooth = all(ev.smooth for ev in events)
     path = exact_centre_path(events)
     desc = " + ".join(
@@ -895,6 +930,17 @@ def _check_events(model: Model, events: Sequence[RoadEvent]):
         for ev in events
     )
     return heights, smooth, desc, path
+
+
+def _events_support(events: Sequence[RoadEvent]) -> tuple[float, float]:
+    """(lo, hi) [m]: outside it the summed heights of ``events`` are 0 (a bump, pothole or
+    threshold spans [at, at + length]; a curb, drop or joints start at ``at`` and go on)."""
+    lo, hi = math.inf, -math.inf
+    for ev in events:
+        lo = min(lo, float(ev.at_m))
+        finite = ev.kind in ("bump", "pothole", "threshold")
+        hi = max(hi, float(ev.at_m + ev.length_m) if finite else math.inf)
+    return lo, hi
 
 
 def event_inputs(
