@@ -224,12 +224,38 @@ def _envelope_block(
         prev_k = bk
 
 
+def _kink_kernel(vel, cols, radii, speed, threshold, rows_out, cols_out):  # pragma: no cover
+    """Rows r and columns c (of ``cols``) where the contact offset u = s R / sqrt(1 + s^2),
+    s = vel / speed, changes by more than ``threshold`` between rows r and r + 1, written
+    to ``rows_out`` / ``cols_out`` column after column; returns their number. The numpy
+    operations of :func:`wheelvib.excitation.wheels.impulse_consistent_velocity`, one pass,
+    no temporaries (IEEE operations in the same order: the same decisions)."""
+    n = vel.shape[0]
+    count = 0
+    for q in range(cols.size):
+        c = cols[q]
+        R = radii[q]
+        s = vel[0, c] / speed
+        prev = s * R / math.sqrt(1.0 + s * s)
+        for r in range(1, n):
+            s = vel[r, c] / speed
+            u = s * R / math.sqrt(1.0 + s * s)
+            if abs(u - prev) > threshold:
+                rows_out[count] = r - 1
+                cols_out[count] = q
+                count += 1
+            prev = u
+    return count
+
+
 if NUMBA_AVAILABLE:
+    _kink_compiled = njit_exact(_kink_kernel)
     _scan_point = njit_exact(_scan_point)
     _envelope_block = njit_exact(_envelope_block)
     _envelope_compiled = njit_exact(_envelope_kernel)
 else:  # pragma: no cover - exercised without numba only
     _envelope_compiled = None
+    _kink_compiled = None
 
 
 def _envelope_reference(h: np.ndarray, dx_m: float, R: float, m: int):

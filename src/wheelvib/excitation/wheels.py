@@ -30,7 +30,12 @@ import numpy as np
 
 from wheelvib.errors import ParameterError
 from wheelvib.excitation.base import DEFAULT_CHUNK_SAMPLES, WheelInputs, chunk_ranges
-from wheelvib.excitation.enveloping import EdgeProfile, envelope, enveloped_profile
+from wheelvib.excitation.enveloping import (
+    EdgeProfile,
+    _kink_compiled,
+    envelope,
+    enveloped_profile,
+)
 from wheelvib.excitation.events import RoadEvent, exact_centre_path
 from wheelvib.excitation.roads import (
     DEFAULT_WAVINESS,
@@ -700,17 +705,43 @@ def impulse_consistent_velocity(
     ndarray
         The velocities (a new array; ``vel`` is not changed).
     """
-    n = disp.shape[0]
     out = vel.copy()
-    if n < 3:
-        return out
-    step = abs(speed_m_s) * dt_s
-    slope = vel / speed_m_s
+    _impulse_fix(disp, out, np.arange(disp.shape[1]), np.asarray(radii, float), speed_m_s,
+                 dt_s, first, n_total)  # fmt: skip
+    return out
+
+
+def _kinks(vel, cols, radii, speed_m_s, threshold):
+    """(rows, columns of ``cols``) of the kinks of :func:`impulse_consistent_velocity`, in
+    numpy's row-major order (the compiled pass where numba is, numpy passes otherwise)."""
+    n = vel.shape[0]
+    if _kink_compiled is not None:
+        vel = np.ascontiguousarray(vel)
+        rows_out = np.empty((n - 1) * cols.size, dtype=np.int64)
+        cols_out = np.empty_like(rows_out)
+        k = _kink_compiled(vel, np.asarray(cols, np.int64), radii, float(speed_m_s),
+                           float(threshold), rows_out, cols_out)  # fmt: skip
+        rows, q = rows_out[:k], cols_out[:k]
+        order = np.lexsort((q, rows))
+        return rows[order], q[order]
+    slope = vel[:, cols] / speed_m_s
     u = slope * radii / np.sqrt(1.0 + slope * slope)
-    jump = np.abs(np.diff(u, axis=0)) > 1.5 * step  # a kink between rows r and r + 1
-    rows, cols = np.nonzero(jump)
+    jump = np.abs(np.diff(u, axis=0)) > threshold  # a kink between rows r and r + 1
+    return np.nonzero(jump)
+
+
+def _impulse_fix(disp, vel, cols, radii, speed_m_s, dt_s, first=0, n_total=None) -> None:
+    """:func:`impulse_consistent_velocity` in place on the columns ``cols`` of ``vel``
+    (every corrected value is computed from the uncorrected ones before any is written:
+    the same numbers as the copy)."""
+    n = disp.shape[0]
+    if n < 3:
+        return
+    step = abs(speed_m_s) * dt_s
+    rows, q = _kinks(vel, cols, radii, speed_m_s, 1.5 * step)
     if rows.size == 0:
-        return out
+        return
+    cols = np.asarray(cols)[q]
     y0, y1 = disp[rows, cols], disp[rows + 1, cols]
     v0, v1 = vel[rows, cols], vel[rows + 1, cols]
     # the kink's time after row r: where the two tangents meet
@@ -723,10 +754,9 @@ def impulse_consistent_velocity(
     if n_total is not None:
         ok &= index <= n_total - 2
     near, cols = near[ok], cols[ok]
-    out[near, cols] = (disp[near + 1, cols] - disp[near - 1, cols]) / dt_s - 0.5 * (
+    vel[near, cols] = (disp[near + 1, cols] - disp[near - 1, cols]) / dt_s - 0.5 * (
         vel[near - 1, cols] + vel[near + 1, cols]
     )
-    return out
 
 
 class _EdgePlan:
@@ -783,14 +813,12 @@ class _EdgePlan:
         self.path.fill(lo, hi, self.radii, self.delay, self.lag, self.first, self.v,
                        self.dt_s, self.exact, disp, vel)  # fmt: skip
         if self.impulse_consistent:
-            # on the distinct wheels only (left and right read the same numbers)
+            # on the distinct wheels only (left and right read the same numbers), in place
             own = np.flatnonzero(self.first == np.arange(m))
-            fixed = impulse_consistent_velocity(
-                disp[:, own], vel[:, own], self.radii[own], self.v, self.dt_s, first=lo,
-                n_total=self.n_t,
-            )  # fmt: skip
-            vel[:, own] = fixed
-            vel = vel[:, self.first]
+            _impulse_fix(disp, vel, own, self.radii[own], self.v, self.dt_s, first=lo,
+                         n_total=self.n_t)  # fmt: skip
+            for p in np.flatnonzero(self.first != np.arange(m)).tolist():
+                vel[:, p] = vel[:, self.first[p]]
         return disp[1:-1], vel[1:-1]
 
 
