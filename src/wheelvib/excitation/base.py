@@ -124,6 +124,31 @@ class WheelInputs:
         return int(self.time_s.size)
 
 
+def generated_inputs(
+    time_s: np.ndarray,
+    displacement_m: np.ndarray,
+    velocity_m_s: np.ndarray,
+    input_names: tuple[str, ...],
+    description: str,
+    dt_s: float,
+) -> WheelInputs:
+    """A :class:`WheelInputs` of a generator whose time base is ``dt_s * np.arange(k0, k1)``
+    by construction (the chunked road generators): the shapes and finiteness are checked as
+    by the constructor, the uniform-time check (which such a record passes at any length,
+    :func:`check_uniform_time`) is skipped: it cost a third of a sine chunk's time."""
+    t, d, v = time_s, displacement_m, velocity_m_s
+    if t.ndim != 1 or t.size < 2 or d.shape != (t.size, len(input_names)) or v.shape != d.shape:
+        return WheelInputs(t, d, v, input_names, description, dt_s=dt_s)  # its message
+    if not (np.isfinite(d).all() and np.isfinite(v).all()):
+        raise InputDataError("wheel inputs contain NaN or infinite values")
+    out = object.__new__(WheelInputs)
+    for name, value in (("time_s", t), ("displacement_m", d), ("velocity_m_s", v),
+                        ("input_names", input_names), ("description", description),
+                        ("dt_s", float(dt_s))):  # fmt: skip
+        object.__setattr__(out, name, value)
+    return out
+
+
 def split_inputs(
     inputs: WheelInputs, chunk_samples: int = DEFAULT_CHUNK_SAMPLES
 ) -> Iterator[WheelInputs]:

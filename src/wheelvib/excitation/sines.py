@@ -8,7 +8,12 @@ from collections.abc import Iterator
 import numpy as np
 
 from wheelvib.errors import ParameterError
-from wheelvib.excitation.base import DEFAULT_CHUNK_SAMPLES, WheelInputs, chunk_ranges
+from wheelvib.excitation.base import (
+    DEFAULT_CHUNK_SAMPLES,
+    WheelInputs,
+    chunk_ranges,
+    generated_inputs,
+)
 from wheelvib.model.topology import Model
 
 
@@ -190,11 +195,6 @@ def sine_chunks(
     w = 2 * np.pi * frequency_hz
     for k0, k1 in chunk_ranges(N, int(chunk_samples)):
         d, v = _sine_values(w, dt_s, a, ph, k0, k1)
-        yield WheelInputs(
-            dt_s * np.arange(k0, k1),
-            d,
-            v,
-            model.input_names,
-            f"sine {frequency_hz:g} Hz",
-            dt_s=dt_s,
+        yield generated_inputs(
+            dt_s * np.arange(k0, k1), d, v, model.input_names, f"sine {frequency_hz:g} Hz", dt_s
         )

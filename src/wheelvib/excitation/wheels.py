@@ -29,7 +29,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from wheelvib.errors import ParameterError
-from wheelvib.excitation.base import DEFAULT_CHUNK_SAMPLES, WheelInputs, chunk_ranges
+from wheelvib.excitation.base import (
+    DEFAULT_CHUNK_SAMPLES,
+    WheelInputs,
+    chunk_ranges,
+    generated_inputs,
+)
 from wheelvib.excitation.enveloping import (
     EdgeProfile,
     _kink_compiled,
@@ -363,11 +368,14 @@ def iter_random_road_inputs(
             vel = np.empty_like(disp)
             for p, (key, off) in enumerate(wheel):
                 h, dh = whole[key]
-                idx = (np.arange(k0, k1) + off) % profile.n_points
+                if off + k1 <= profile.n_points:  # the same numbers as the index modulo N
+                    idx = slice(off + k0, off + k1)
+                else:
+                    idx = (np.arange(k0, k1) + off) % profile.n_points
                 disp[:, p] = h[idx]
                 vel[:, p] = v * dh[idx]
-            yield WheelInputs(dt_s * np.arange(k0, k1), disp, vel, layout.input_names, desc,
-                              dt_s=dt_s)  # fmt: skip
+            yield generated_inputs(dt_s * np.arange(k0, k1), disp, vel, layout.input_names,
+                                   desc, dt_s)  # fmt: skip
         return
     samplers = {r: BlockSampler(enveloped_profile(profile, r)) for r in {k[2] for k in groups}}
     K = next(iter(samplers.values())).K
@@ -381,7 +389,7 @@ def iter_random_road_inputs(
             h, dh = cache[key]
             disp[:, p] = h[off : off + k1 - k0]
             vel[:, p] = v * dh[off : off + k1 - k0]
-        yield WheelInputs(dt_s * np.arange(k0, k1), disp, vel, layout.input_names, desc, dt_s=dt_s)
+        yield generated_inputs(dt_s * np.arange(k0, k1), disp, vel, layout.input_names, desc, dt_s)
 
 
 class _GridBlocks:
@@ -906,8 +914,8 @@ def iter_spatial_inputs(
     desc = _spatial_description(plan, description)
     for i0, i1 in _chunk_bounds(plan.n_t, chunk_samples):
         disp, vel = plan.block(i0, i1)
-        yield WheelInputs(
-            dt_s * np.arange(i0, i1), disp, vel, plan.layout.input_names, desc, dt_s=dt_s
+        yield generated_inputs(
+            dt_s * np.arange(i0, i1), disp, vel, plan.layout.input_names, desc, dt_s
         )
 
 
@@ -1071,8 +1079,8 @@ def _iter_edge_inputs(
     desc = _spatial_description(plan, desc)
     for i0, i1 in _chunk_bounds(plan.n_t, chunk_samples):
         disp, vel = plan.block(i0, i1)
-        yield WheelInputs(
-            dt_s * np.arange(i0, i1), disp, vel, plan.layout.input_names, desc, dt_s=dt_s
+        yield generated_inputs(
+            dt_s * np.arange(i0, i1), disp, vel, plan.layout.input_names, desc, dt_s
         )
 
 
