@@ -124,6 +124,47 @@ class WheelInputs:
         return int(self.time_s.size)
 
 
+#: Values (float64) of one buffer of :class:`OutputArena`: 8 MB, so that numpy asks the
+#: kernel for transparent huge pages (it does for arrays of 4 MB and more).
+ARENA_VALUES = 1 << 20
+
+
+class OutputArena:
+    """The output arrays of one chunk generator, carved as consecutive views out of buffers
+    of :data:`ARENA_VALUES` values (or of the whole record's values, if fewer).
+
+    A chunk's fresh arrays are most of a road generator's cost on a machine where first
+    touching memory is dear (measured on the 2-core VM: 0.6 ms a MB in 4 kB pages, 0.13 ms
+    a MB in 2 MB pages): a buffer of 4 MB or more is backed by huge pages (numpy's
+    madvise), so writing the chunks costs a fifth. A buffer lives while any view of it
+    does: a consumer keeping one chunk keeps at most one buffer (8 MB). One arena per
+    generator (no state shared between generators or threads)."""
+
+    def __init__(self, total_values: int | None = None) -> None:
+        size = ARENA_VALUES if total_values is None else min(ARENA_VALUES, int(total_values))
+        self._size = max(8, size)
+        self._buf: np.ndarray | None = None
+        self._pos = 0
+
+    def empty(self, shape: tuple[int, ...]) -> np.ndarray:
+        """An uninitialised C-ordered float64 array of ``shape`` (a view of a buffer)."""
+        n = math.prod(shape)
+        if n > self._size:
+            return np.empty(shape)
+        if self._buf is None or self._pos + n > self._buf.size:
+            self._buf = np.empty(self._size)
+            self._pos = 0
+        out = self._buf[self._pos : self._pos + n].reshape(shape)
+        self._pos += -(-n // 8) * 8  # 64-byte aligned views
+        return out
+
+    def arange_times(self, k0: int, k1: int, dt_s: float) -> np.ndarray:
+        """``dt_s * np.arange(k0, k1)`` (the same numbers) in the arena."""
+        t = self.empty((k1 - k0,))
+        np.multiply(np.arange(k0, k1), dt_s, out=t)
+        return t
+
+
 def generated_inputs(
     time_s: np.ndarray,
     displacement_m: np.ndarray,

@@ -10,6 +10,7 @@ import numpy as np
 from wheelvib.errors import ParameterError
 from wheelvib.excitation.base import (
     DEFAULT_CHUNK_SAMPLES,
+    OutputArena,
     WheelInputs,
     chunk_ranges,
     generated_inputs,
@@ -114,7 +115,7 @@ SINE_ANCHOR_SAMPLES = 256
 
 
 def _sine_values(
-    w: float, dt_s: float, a: np.ndarray, ph: np.ndarray, k0: int, k1: int
+    w: float, dt_s: float, a: np.ndarray, ph: np.ndarray, k0: int, k1: int, arena=None
 ) -> tuple[np.ndarray, np.ndarray]:
     """y0_p = A_p sin(w t_k + phi_p) and y0'_p = A_p w cos(w t_k + phi_p) for samples
     k0 <= k < k1 (t_k = k dt), shape (k1 - k0, m), C order.
@@ -147,7 +148,8 @@ def _sine_values(
     sa, ca = np.sin(theta), np.cos(theta)
     lo, hi = k0 - b0 * K, k1 - b0 * K
     n, m = k1 - k0, a.size
-    d, v = np.empty((n, m)), np.empty((n, m))
+    alloc = np.empty if arena is None else arena.empty
+    d, v = alloc((n, m)), alloc((n, m))
     aw = a * w
     for p in range(phases.size):
         s_p, c_p = sa[:, p, None], ca[:, p, None]
@@ -193,8 +195,10 @@ def sine_chunks(
     if a.shape != (len(model.inputs),) or ph.shape != a.shape:
         raise ParameterError(f"expected {len(model.inputs)} amplitudes and phases")
     w = 2 * np.pi * frequency_hz
+    arena = OutputArena(N * (1 + 2 * a.size) + 64)
     for k0, k1 in chunk_ranges(N, int(chunk_samples)):
-        d, v = _sine_values(w, dt_s, a, ph, k0, k1)
+        d, v = _sine_values(w, dt_s, a, ph, k0, k1, arena)
         yield generated_inputs(
-            dt_s * np.arange(k0, k1), d, v, model.input_names, f"sine {frequency_hz:g} Hz", dt_s
-        )
+            arena.arange_times(k0, k1, dt_s), d, v, model.input_names,
+            f"sine {frequency_hz:g} Hz", dt_s,
+        )  # fmt: skip

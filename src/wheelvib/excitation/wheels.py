@@ -31,6 +31,7 @@ import numpy as np
 from wheelvib.errors import ParameterError
 from wheelvib.excitation.base import (
     DEFAULT_CHUNK_SAMPLES,
+    OutputArena,
     WheelInputs,
     chunk_ranges,
     generated_inputs,
@@ -361,11 +362,12 @@ def iter_random_road_inputs(
     bounds = _chunk_bounds(n_t, chunk_samples)
     desc = _random_description(profile, v, layout.wheelbase_m, exact)
     m = len(layout.input_names)
+    arena = OutputArena(n_t * (1 + 2 * m) + 64)
     if profile.n_points <= RANDOM_WHOLE_MAX_POINTS:
         whole = {key: enveloped_profile(profile, key[2]).sample(key[1], key[0]) for key in groups}
         for k0, k1 in bounds:
-            disp = np.empty((k1 - k0, m))
-            vel = np.empty_like(disp)
+            disp = arena.empty((k1 - k0, m))
+            vel = arena.empty((k1 - k0, m))
             for p, (key, off) in enumerate(wheel):
                 h, dh = whole[key]
                 if off + k1 <= profile.n_points:  # the same numbers as the index modulo N
@@ -374,8 +376,8 @@ def iter_random_road_inputs(
                     idx = (np.arange(k0, k1) + off) % profile.n_points
                 disp[:, p] = h[idx]
                 vel[:, p] = v * dh[idx]
-            yield generated_inputs(dt_s * np.arange(k0, k1), disp, vel, layout.input_names,
-                                   desc, dt_s)  # fmt: skip
+            yield generated_inputs(arena.arange_times(k0, k1, dt_s), disp, vel,
+                                   layout.input_names, desc, dt_s)  # fmt: skip
         return
     samplers = {r: BlockSampler(enveloped_profile(profile, r)) for r in {k[2] for k in groups}}
     K = next(iter(samplers.values())).K
@@ -383,13 +385,15 @@ def iter_random_road_inputs(
     grids = {key: _GridBlocks(samplers[key[2]], key[0], key[1], block) for key in groups}
     for k0, k1 in bounds:
         cache = {key: g.get(k0, k1 + groups[key]) for key, g in grids.items()}
-        disp = np.empty((k1 - k0, m))
-        vel = np.empty_like(disp)
+        disp = arena.empty((k1 - k0, m))
+        vel = arena.empty((k1 - k0, m))
         for p, (key, off) in enumerate(wheel):
             h, dh = cache[key]
             disp[:, p] = h[off : off + k1 - k0]
             vel[:, p] = v * dh[off : off + k1 - k0]
-        yield generated_inputs(dt_s * np.arange(k0, k1), disp, vel, layout.input_names, desc, dt_s)
+        yield generated_inputs(
+            arena.arange_times(k0, k1, dt_s), disp, vel, layout.input_names, desc, dt_s
+        )
 
 
 class _GridBlocks:
@@ -590,26 +594,28 @@ class _SpatialPlan:
                 min(self.n_t, math.ceil(b) + 3) if math.isfinite(b) else self.n_t,
             )
 
-    def block(self, i0: int, i1: int) -> tuple[np.ndarray, np.ndarray]:
-        """(displacement, velocity), each (i1 - i0, m), at time samples i0 ... i1 - 1.
+    def block(self, i0: int, i1: int, alloc=np.empty) -> tuple[np.ndarray, np.ndarray]:
+        """(displacement, velocity), each (i1 - i0, m), at time samples i0 ... i1 - 1
+        (``alloc(shape)``: where the two arrays are made, e.g. an :class:`OutputArena`).
 
         Samples where no wheel is within reach of the support of the heights (the events'
         extent, ``heights.support_m``) are 0, the numbers the envelope gives there (the
         centre over a level road at 0 is (0 + R) - R = 0, its slope 0 / R): they are
         filled, not computed; the others are computed as by :meth:`_block_all`."""
         if self.live is None:
-            return self._block_all(i0, i1)
+            return self._block_all(i0, i1, alloc)
         a, b = max(i0, self.live[0]), min(i1, self.live[1])
-        n = len(self.layout.input_names)
-        if a >= b:
-            return np.zeros((i1 - i0, n)), np.zeros((i1 - i0, n))
         if a == i0 and b == i1:
-            return self._block_all(i0, i1)
-        disp, vel = np.zeros((i1 - i0, n)), np.zeros((i1 - i0, n))
-        disp[a - i0 : b - i0], vel[a - i0 : b - i0] = self._block_all(a, b)
+            return self._block_all(i0, i1, alloc)
+        n = len(self.layout.input_names)
+        disp, vel = alloc((i1 - i0, n)), alloc((i1 - i0, n))
+        disp.fill(0.0)
+        vel.fill(0.0)
+        if a < b:
+            disp[a - i0 : b - i0], vel[a - i0 : b - i0] = self._block_all(a, b)
         return disp, vel
 
-    def _block_all(self, i0: int, i1: int) -> tuple[np.ndarray, np.ndarray]:
+    def _block_all(self, i0: int, i1: int, alloc=np.empty) -> tuple[np.ndarray, np.ndarray]:
         """(displacement, velocity), each (i1 - i0, m), at time samples i0 ... i1 - 1,
         every sample computed (grid, heights, envelopes)."""
         lay, v, dx, m = self.layout, self.v, self.dx, self.m
@@ -630,8 +636,8 @@ class _SpatialPlan:
         # one track for both sides when they are the same numbers (events, one-track
         # profiles): each wheel radius is enveloped once
         same_tracks = _same_values(hr, hl) and _same_values(dhr, dhl)
-        disp = np.empty((i1 - i0, len(lay.input_names)))
-        vel = np.empty_like(disp)
+        disp = alloc((i1 - i0, len(lay.input_names)))
+        vel = alloc((i1 - i0, len(lay.input_names)))
         cache: dict[tuple[int, float | None], tuple[np.ndarray, np.ndarray]] = {}
         for p in range(len(lay.input_names)):
             track, radius = int(lay.track[p]), lay.radius_m[p]
@@ -807,8 +813,9 @@ class _EdgePlan:
             first.append(same[0] if same else p)
         self.first = np.array(first, dtype=np.int64)
 
-    def block(self, i0: int, i1: int) -> tuple[np.ndarray, np.ndarray]:
-        """(displacement, velocity), each (i1 - i0, m), at time samples i0 ... i1 - 1.
+    def block(self, i0: int, i1: int, alloc=np.empty) -> tuple[np.ndarray, np.ndarray]:
+        """(displacement, velocity), each (i1 - i0, m), at time samples i0 ... i1 - 1
+        (``alloc(shape)``: where the arrays are made, e.g. an :class:`OutputArena`).
 
         The displacement is the closed-form path; so is the velocity except at the sample
         nearest each kink of the path, where it is the impulse-consistent value of
@@ -816,8 +823,8 @@ class _EdgePlan:
         so chunks are bit for bit the whole run)."""
         m = self.radii.size
         lo, hi = i0 - 1, i1 + 1
-        disp = np.empty((hi - lo, m))
-        vel = np.empty_like(disp)
+        disp = alloc((hi - lo, m))
+        vel = alloc((hi - lo, m))
         self.path.fill(lo, hi, self.radii, self.delay, self.lag, self.first, self.v,
                        self.dt_s, self.exact, disp, vel)  # fmt: skip
         if self.impulse_consistent:
@@ -912,10 +919,11 @@ def iter_spatial_inputs(
     """
     plan = _SpatialPlan(model, heights, speed_m_s, duration_s, dt_s, smooth, dx_max_m, layout)
     desc = _spatial_description(plan, description)
+    arena = OutputArena(plan.n_t * (1 + 2 * len(plan.layout.input_names)) + 64)
     for i0, i1 in _chunk_bounds(plan.n_t, chunk_samples):
-        disp, vel = plan.block(i0, i1)
+        disp, vel = plan.block(i0, i1, arena.empty)
         yield generated_inputs(
-            dt_s * np.arange(i0, i1), disp, vel, plan.layout.input_names, desc, dt_s
+            arena.arange_times(i0, i1, dt_s), disp, vel, plan.layout.input_names, desc, dt_s
         )
 
 
@@ -1077,10 +1085,12 @@ def _iter_edge_inputs(
 ):  # fmt: skip
     plan = _EdgePlan(model, path, speed_m_s, duration_s, dt_s, layout, impulse_consistent)
     desc = _spatial_description(plan, desc)
+    m = len(plan.layout.input_names)
+    arena = OutputArena(plan.n_t * (1 + 2 * m) + 4096)  # + the halo rows of each chunk
     for i0, i1 in _chunk_bounds(plan.n_t, chunk_samples):
-        disp, vel = plan.block(i0, i1)
+        disp, vel = plan.block(i0, i1, arena.empty)
         yield generated_inputs(
-            dt_s * np.arange(i0, i1), disp, vel, plan.layout.input_names, desc, dt_s
+            arena.arange_times(i0, i1, dt_s), disp, vel, plan.layout.input_names, desc, dt_s
         )
 
 
