@@ -290,6 +290,47 @@ class RandomProfile:
         }
 
 
+def sample_many(requests) -> list[tuple[np.ndarray, np.ndarray]]:
+    """:meth:`RandomProfile.sample` of several ``(profile, shift_m, track)`` requests (the
+    profiles of one period and grid: a road's tracks and footprint radii), bit for bit.
+
+    The spectra are written into one array and transformed by one batched ``irfft``:
+    pocketfft transforms rows in SIMD lanes with the operations of one row at a time (the
+    same numbers, tested), and one large buffer in place of two fresh arrays per
+    transform is most of the saving where first touching memory is dear (a random road's
+    inputs: 0.22 -> 0.13 us/step on the 2-core VM, docs/performance.md)."""
+    requests = list(requests)
+    if not requests:
+        return []
+    N = requests[0][0].n_points
+    if any(p.n_points != N for p, _, _ in requests):
+        return [p.sample(shift, track) for p, shift, track in requests]
+    nb = N // 2 + 1
+    per = max(1, SAMPLE_MANY_BYTES // (2 * nb * 16))  # requests a batch (its spectra)
+    if per < len(requests):
+        return [got for i in range(0, len(requests), per)
+                for got in sample_many(requests[i : i + per])]  # fmt: skip
+    X = np.empty((2 * len(requests), nb), dtype=complex)
+    full: dict[int, np.ndarray] = {}
+    tw = 2j * np.pi * requests[0][0].n_cycles_per_m
+    for r, (p, shift_m, track) in enumerate(requests):
+        if id(p) not in full:
+            full[id(p)] = p.spectra
+        c = full[id(p)][track]
+        if shift_m != 0.0:
+            c = c * np.exp(2j * np.pi * p.n_cycles_per_m * shift_m)
+        np.multiply(c, N / 2.0, out=X[2 * r])
+        np.multiply(X[2 * r], tw, out=X[2 * r + 1])
+    hd = scipy.fft.irfft(X, n=N, axis=-1, overwrite_x=True)
+    return [(hd[2 * r], hd[2 * r + 1]) for r in range(len(requests))]
+
+
+#: Largest spectra array of one batch of :func:`sample_many` [bytes] (32 MB: the four
+#: requests of a chunked ride's whole period of 2^19 points; longer in-memory periods are
+#: transformed a request at a time, as :meth:`RandomProfile.sample` does).
+SAMPLE_MANY_BYTES = 1 << 25
+
+
 def _cis(theta: np.ndarray) -> np.ndarray:
     """exp(j theta) filled into one complex array (fewer temporaries than np.exp(1j theta))."""
     out = np.empty(theta.shape, dtype=complex)

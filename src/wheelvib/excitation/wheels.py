@@ -49,6 +49,7 @@ from wheelvib.excitation.roads import (
     RandomProfile,
     class_value_m3,
     generate_profile,
+    sample_many,
 )
 from wheelvib.excitation.sines import n_time_samples, time_vector
 from wheelvib.io.profiles import MeasuredProfile
@@ -263,10 +264,12 @@ def random_road_inputs(
     t = time_vector(duration_s, dt_s)
     store = {} if samples is None else samples
     cache = {}
+    missing = [key for key in groups if key not in store]
+    fresh = dict(zip(missing, _sample_groups(profile, missing), strict=True))
     for key in groups:
         got = store.pop(key, None)  # re-inserted: the store's last entries are the latest
         if got is None:
-            got = enveloped_profile(profile, key[2]).sample(key[1], key[0])
+            got = fresh[key]
         store[key] = cache[key] = got
     disp = np.empty((n_t, len(layout.input_names)))
     vel = np.empty_like(disp)
@@ -364,7 +367,7 @@ def iter_random_road_inputs(
     m = len(layout.input_names)
     arena = OutputArena(n_t * (1 + 2 * m) + 64)
     if profile.n_points <= RANDOM_WHOLE_MAX_POINTS:
-        whole = {key: enveloped_profile(profile, key[2]).sample(key[1], key[0]) for key in groups}
+        whole = dict(zip(groups, _sample_groups(profile, list(groups)), strict=True))
         for k0, k1 in bounds:
             disp = arena.empty((k1 - k0, m))
             vel = arena.empty((k1 - k0, m))
@@ -394,6 +397,13 @@ def iter_random_road_inputs(
         yield generated_inputs(
             arena.arange_times(k0, k1, dt_s), disp, vel, layout.input_names, desc, dt_s
         )
+
+
+def _sample_groups(profile: RandomProfile, keys) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(heights, slopes) of the whole period for each (track, shift, radius) key:
+    ``enveloped_profile(profile, radius).sample(shift, track)``, batched (:func:`sample_many`)."""
+    envs = {r: enveloped_profile(profile, r) for r in {k[2] for k in keys}}
+    return sample_many([(envs[k[2]], k[1], k[0]) for k in keys])
 
 
 class _GridBlocks:
