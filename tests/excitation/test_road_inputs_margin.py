@@ -1,0 +1,172 @@
+"""The road inputs at the margin (issue 24, "Road inputs at the margin" in
+docs/performance.md): each shortcut gives the numbers of the route it replaces, bit for
+bit, except the sine's angle addition, which is held to its documented bound."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import wheelvib as wv
+from wheelvib.errors import InputDataError
+from wheelvib.excitation import enveloping, roads, sines, wheels
+from wheelvib.excitation.base import OutputArena, generated_inputs
+from wheelvib.excitation.events import bump, curb
+from wheelvib.excitation.road_spec import iter_road_inputs, parse_road, road_event
+
+EPS = np.finfo(float).eps
+
+
+@pytest.fixture(scope="module")
+def model():
+    return wv.default_model()
+
+
+@pytest.mark.parametrize(
+    ("f_hz", "phases_deg", "duration_s"),
+    [(2.0, None, 60.0), (37.0, [0.0, 90.0, -33.3, 180.0], 20.0), (499.0, None, 5.0)],
+)
+def test_sine_angle_addition_within_its_bound(model, f_hz, phases_deg, duration_s):
+    """|y - A sin(w t + phi)| <= A eps (4 |w t + phi| + 16), against the sample-by-sample
+    formula (main's) and an extended-precision evaluation of the same argument; the
+    velocity likewise with A w."""
+    dt = 1e-3
+    x = sines.sine_inputs(model, f_hz, duration_s, dt, phases_deg=phases_deg)
+    a = np.asarray(model.input_amplitudes_m, float)
+    ph = np.deg2rad(np.asarray(model.input_phases_deg if phases_deg is None else phases_deg))
+    w = 2 * np.pi * f_hz
+    arg = w * x.time_s[:, None] + ph[None, :]
+    bound = a * EPS * (4 * np.abs(arg) + 16)
+    assert np.all(np.abs(x.displacement_m - a * np.sin(arg)) <= bound)
+    assert np.all(np.abs(x.velocity_m_s - a * w * np.cos(arg)) <= w * bound)
+    # extended precision (x87 long double where numpy has it; float64 rounding otherwise)
+    L = np.longdouble
+    k = np.arange(x.n_samples)
+    arg_l = L(w) * (L(dt) * k.astype(L))[:, None] + ph.astype(L)[None, :]
+    ref = (a.astype(L) * np.sin(arg_l)).astype(float)
+    assert np.all(np.abs(x.displacement_m - ref) <= bound)
+    # the anchors are the sample-by-sample formula's samples, bit for bit
+    K = sines.SINE_ANCHOR_SAMPLES
+    np.testing.assert_array_equal(x.displacement_m[::K], (a * np.sin(arg))[::K])
+
+
+@pytest.mark.parametrize("chunk", [257, 1000, 4096])
+def test_sine_chunks_of_any_size_are_the_record(model, chunk):
+    whole = sines.sine_inputs(model, 13.0, 3.0, 1e-3, phases_deg=[0, 10, 20, 10])
+    parts = list(sines.sine_chunks(model, 13.0, 3.0, 1e-3, chunk, phases_deg=[0, 10, 20, 10]))
+    np.testing.assert_array_equal(np.concatenate([p.time_s for p in parts]), whole.time_s)
+    for name in ("displacement_m", "velocity_m_s"):
+        got = np.concatenate([getattr(p, name) for p in parts])
+        np.testing.assert_array_equal(got, getattr(whole, name))
+
+
+def _full_scan(h, dx, R):
+    """The envelope of every point by the compiled kernel (or the numpy scan): the route
+    before level windows were skipped."""
+    m = int(math.floor(R / dx + 1e-9))
+    if enveloping._envelope_compiled is None:
+        best, bu = enveloping._envelope_reference(h, dx, R, m)
+    else:
+        padded = np.concatenate([np.full(m, h[0]), h, np.full(m, h[-1])])
+        u = np.arange(m + 1) * dx
+        rise = np.sqrt(np.maximum(R * R - u * u, 0.0))
+        best, bu = np.empty(h.size), np.empty(h.size)
+        enveloping._envelope_compiled(padded, h.size, m, R, rise, dx, best, bu)
+    slope = bu / np.sqrt(np.maximum(R * R - bu**2, (1e-6 * R) ** 2))
+    return best - R, slope, bu
+
+
+def _level_profiles(dx):
+    x = np.arange(6000) * dx - 0.5
+    out = []
+    for ev in (bump(0.02, 0.3, at_m=1.0), curb(0.03, at_m=0.8)):
+        out.append(ev.heights(x)[0])
+    h = out[0] + 7.25  # a level that (L + R) - R does not return exactly
+    out.append(h)
+    h = np.zeros_like(x)
+    h[:3], h[-2:] = 0.01, -0.004  # changes at the very ends
+    out.append(h)
+    out.append(np.zeros_like(x))
+    rng = np.random.default_rng(3)
+    out.append(np.where(rng.random(x.size) < 0.002, 1e-3 * rng.standard_normal(x.size), 0.0))
+    return out
+
+
+@pytest.mark.parametrize("R", [0.3, 0.0635, 0.004])
+def test_envelope_skips_level_windows_bit_for_bit(R):
+    dx = 5e-4
+    for h in _level_profiles(dx):
+        got, ref = enveloping.envelope(h, dx, R), _full_scan(h, dx, R)
+        for a, b in zip(got, ref, strict=True):
+            np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize(
+    "events",
+    [[bump(0.02, 0.3, at_m=2.0)], [bump(0.02, 0.1, "cosine", at_m=1.5), curb(0.01, at_m=3.0)]],
+)
+def test_spatial_plan_support_fill_is_the_computed_block(model, events):
+    """Samples out of reach of the events are filled with 0: the numbers the grid and the
+    envelope give there."""
+    heights, smooth, _, path = wheels._check_events(model, events)
+    assert path is None and heights.support_m[0] >= 0.2
+    plan = wheels._SpatialPlan(model, heights, 0.8, 8.0, 1e-3, smooth, 5e-4)
+    assert plan.live is not None and plan.live[1] - plan.live[0] < plan.n_t
+    for i0, i1 in [(0, plan.n_t), (0, 700), (2000, 5000), (6000, plan.n_t)]:
+        d, v = plan.block(i0, i1)
+        d0, v0 = plan._block_all(i0, i1)
+        np.testing.assert_array_equal(d, d0)
+        np.testing.assert_array_equal(v, v0)
+
+
+def test_kinks_compiled_and_numpy_agree(model, monkeypatch):
+    """The compiled kink pass finds the rows and columns numpy's passes find (the same
+    inputs bit for bit either way), and the public function leaves its input alone."""
+    road = "joints:width=0.02,spacing=0.3"
+    ref = [np.concatenate([c.velocity_m_s for c in iter_road_inputs(model, road, 1.3, 4.0, 1e-3)])]
+    monkeypatch.setattr(wheels, "_kink_compiled", None)
+    ref.append(
+        np.concatenate([c.velocity_m_s for c in iter_road_inputs(model, road, 1.3, 4.0, 1e-3)])
+    )
+    np.testing.assert_array_equal(ref[0], ref[1])
+    ev = road_event(parse_road(road))
+    x = wheels.event_inputs(model, [ev], 1.3, 4.0, 1e-3, impulse_consistent=False)
+    vel = x.velocity_m_s.copy()
+    radii = np.array([w.wheel_radius_m for w in model.inputs])
+    fixed = wheels.impulse_consistent_velocity(x.displacement_m, vel, radii, 1.3, 1e-3)
+    np.testing.assert_array_equal(vel, x.velocity_m_s)
+    assert 0 < np.count_nonzero(fixed != vel) < vel.size // 50
+
+
+def test_sample_many_is_sample(model):
+    p = wheels.iso8608_profile_for(
+        model, "C", 1.0, 6.0, 1e-3, 5, None, 2.0, (0.5, 80.0), "isotropic"
+    )
+    envs = [p, enveloping.enveloped_profile(p, 0.3)]
+    reqs = [(envs[0], 0.0, 0), (envs[1], 0.0, 1), (envs[1], 0.01234, 0), (envs[0], -0.3, 1)]
+    for (h, dh), (q, s, t) in zip(roads.sample_many(reqs), reqs, strict=True):
+        h0, dh0 = q.sample(s, t)
+        np.testing.assert_array_equal(h, h0)
+        np.testing.assert_array_equal(dh, dh0)
+
+
+def test_output_arena_views_and_generated_inputs():
+    arena = OutputArena(1000)
+    a, b = arena.empty((100, 4)), arena.empty((10, 4))
+    a.fill(1.0)
+    b.fill(2.0)
+    assert a.flags.c_contiguous and b.flags.c_contiguous and np.all(a == 1.0)
+    big = arena.empty((2000,))  # above the buffer: its own array
+    assert big.base is None or big.base is not a.base
+    t = arena.arange_times(5, 15, 1e-3)
+    np.testing.assert_array_equal(t, 1e-3 * np.arange(5, 15))
+    d = np.zeros((10, 1))
+    x = generated_inputs(t, d, d, ("w",), "x", 1e-3)
+    assert x.dt_s == 1e-3 and x.n_samples == 10
+    d[3, 0] = np.nan
+    with pytest.raises(InputDataError):
+        generated_inputs(t, d, np.zeros((10, 1)), ("w",), "x", 1e-3)
+    with pytest.raises(InputDataError):
+        generated_inputs(t, np.zeros((9, 1)), np.zeros((9, 1)), ("w",), "x", 1e-3)
