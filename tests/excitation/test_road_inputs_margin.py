@@ -145,11 +145,13 @@ def test_sample_many_is_sample(model):
         model, "C", 1.0, 6.0, 1e-3, 5, None, 2.0, (0.5, 80.0), "isotropic"
     )
     envs = [p, enveloping.enveloped_profile(p, 0.3)]
-    reqs = [(envs[0], 0.0, 0), (envs[1], 0.0, 1), (envs[1], 0.01234, 0), (envs[0], -0.3, 1)]
-    for (h, dh), (q, s, t) in zip(roads.sample_many(reqs), reqs, strict=True):
-        h0, dh0 = q.sample(s, t)
-        np.testing.assert_array_equal(h, h0)
-        np.testing.assert_array_equal(dh, dh0)
+    unshifted = [(envs[0], 0.0, 0), (envs[1], 0.0, 1), (envs[0], 0.0, 1)]
+    shifted = [(envs[0], 0.0, 0), (envs[1], 0.0, 1), (envs[1], 0.01234, 0), (envs[0], -0.3, 1)]
+    for reqs in (unshifted, shifted):
+        for (h, dh), (q, s, t) in zip(roads.sample_many(reqs), reqs, strict=True):
+            h0, dh0 = q.sample(s, t)
+            np.testing.assert_array_equal(h, h0)
+            np.testing.assert_array_equal(dh, dh0)
 
 
 def test_output_arena_views_and_generated_inputs():

@@ -229,16 +229,22 @@ def _kink_kernel(vel, cols, radii, speed, threshold, rows_out, cols_out):  # pra
     s = vel / speed, changes by more than ``threshold`` between rows r and r + 1, written
     to ``rows_out`` / ``cols_out`` column after column; returns their number. The numpy
     operations of :func:`wheelvib.excitation.wheels.impulse_consistent_velocity`, one pass,
-    no temporaries (IEEE operations in the same order: the same decisions)."""
+    no temporaries (IEEE operations in the same order: the same decisions). A row whose
+    velocity equals the previous one has the same u (a zero change, +0 or -0): skipped."""
     n = vel.shape[0]
     count = 0
     for q in range(cols.size):
         c = cols[q]
         R = radii[q]
-        s = vel[0, c] / speed
+        last = vel[0, c]
+        s = last / speed
         prev = s * R / math.sqrt(1.0 + s * s)
         for r in range(1, n):
-            s = vel[r, c] / speed
+            y = vel[r, c]
+            if y == last:  # the same u (level stretches: most rows), no change
+                continue
+            last = y
+            s = y / speed
             u = s * R / math.sqrt(1.0 + s * s)
             if abs(u - prev) > threshold:
                 rows_out[count] = r - 1

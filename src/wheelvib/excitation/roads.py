@@ -310,12 +310,17 @@ def sample_many(requests) -> list[tuple[np.ndarray, np.ndarray]]:
     if per < len(requests):
         return [got for i in range(0, len(requests), per)
                 for got in sample_many(requests[i : i + per])]  # fmt: skip
-    X = np.empty((2 * len(requests), nb), dtype=complex)
+    # Without a shift, the lines above the band are +0 in sample() (zeros times N / 2 and
+    # times j 2 pi n): irfft pads a shorter input with +0, so only the lines up to the
+    # band's end are written. A shift keeps every line (0 exp(j phi) may be -0).
+    top = max(p.k_first + p.band_spectra.shape[1] for p, _, _ in requests)
+    width = nb if any(shift != 0.0 for _, shift, _ in requests) else min(nb, top)
+    X = np.empty((2 * len(requests), width), dtype=complex)
     full: dict[int, np.ndarray] = {}
-    tw = 2j * np.pi * requests[0][0].n_cycles_per_m
+    tw = (2j * np.pi * requests[0][0].n_cycles_per_m)[:width]
     for r, (p, shift_m, track) in enumerate(requests):
         if id(p) not in full:
-            full[id(p)] = p.spectra
+            full[id(p)] = _spectra_to(p, width)
         c = full[id(p)][track]
         if shift_m != 0.0:
             c = c * np.exp(2j * np.pi * p.n_cycles_per_m * shift_m)
@@ -323,6 +328,15 @@ def sample_many(requests) -> list[tuple[np.ndarray, np.ndarray]]:
         np.multiply(X[2 * r], tw, out=X[2 * r + 1])
     hd = scipy.fft.irfft(X, n=N, axis=-1, overwrite_x=True)
     return [(hd[2 * r], hd[2 * r + 1]) for r in range(len(requests))]
+
+
+def _spectra_to(p: RandomProfile, width: int) -> np.ndarray:
+    """``p.spectra[:, :width]`` (the lines below ``width``), built without the others."""
+    full = np.zeros((2, width), dtype=complex)
+    k0 = p.k_first
+    k1 = min(width, k0 + p.band_spectra.shape[1])
+    full[:, k0:k1] = p.band_spectra[:, : k1 - k0]
+    return full
 
 
 #: Largest spectra array of one batch of :func:`sample_many` [bytes] (32 MB: the four
