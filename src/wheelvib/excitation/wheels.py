@@ -378,7 +378,7 @@ def iter_random_road_inputs(
                 else:
                     idx = (np.arange(k0, k1) + off) % profile.n_points
                 disp[:, p] = h[idx]
-                vel[:, p] = v * dh[idx]
+                np.multiply(dh[idx], v, out=vel[:, p])
             yield generated_inputs(arena.arange_times(k0, k1, dt_s), disp, vel,
                                    layout.input_names, desc, dt_s)  # fmt: skip
         return
@@ -393,7 +393,7 @@ def iter_random_road_inputs(
         for p, (key, off) in enumerate(wheel):
             h, dh = cache[key]
             disp[:, p] = h[off : off + k1 - k0]
-            vel[:, p] = v * dh[off : off + k1 - k0]
+            np.multiply(dh[off : off + k1 - k0], v, out=vel[:, p])
         yield generated_inputs(
             arena.arange_times(k0, k1, dt_s), disp, vel, layout.input_names, desc, dt_s
         )
