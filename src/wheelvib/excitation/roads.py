@@ -156,7 +156,9 @@ def track_coherence(
     pos = z > 0
     zp = z[pos]
     out[pos] = 2.0 * (zp / 2.0) ** nu * scipy.special.kv(nu, zp) / scipy.special.gamma(nu)
-    return np.clip(np.nan_to_num(out, nan=0.0), 0.0, 1.0)
+    # nan_to_num(nan=0) then clip to [0, 1], in place (+-inf clip to 1 and 0 either way)
+    out[np.isnan(out)] = 0.0
+    return np.clip(out, 0.0, 1.0, out=out)
 
 
 def _check_band(band, dx_m: float) -> tuple[float, float]:
