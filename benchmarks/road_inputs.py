@@ -7,8 +7,8 @@ In one process, on paper13 at 1 kHz (60 s rides), the best of 7 interleaved repe
 * inputs only, us per time step: the former route (a 0.5 mm road grid and the enveloping
   kernel per chunk, ``wheels.iter_spatial_inputs``), kept for smooth shapes, against the
   exact-edge route (``wheels._EdgePlan``: each wheel's centre path in closed form at its
-  exact position), for paving joints, a curb, a drop and a threshold; a sine and an
-  ISO 8608 road for reference;
+  exact position), for paving joints, a curb, a drop and a threshold; a sine, an
+  ISO 8608 road and a smooth bump (the grid route, level stretches skipped) for reference;
 * a summary-only ride with ISO metrics (``ride(..., summary_only=True)``), marginal us per
   step between 20 s and 120 s, over a sine, joints, a curb and a random road.
 
@@ -62,7 +62,9 @@ def main(quick: bool = False) -> None:
               f"ratio {grid / exact:5.1f}")  # fmt: skip
     sine = consume(lambda: sine_chunks(model, 3.0, T, dt, 16384))
     rnd = consume(lambda: iter_road_inputs(model, "iso8608:C", v, T, dt, seed=1))
-    print(f"  {'sine 3 Hz':28s} {sine:7.4f}\n  {'iso8608:C':28s} {rnd:7.4f}")
+    bump = consume(lambda: iter_road_inputs(model, "bump:height=0.02,length=0.3", v, T, dt))
+    print(f"  {'sine 3 Hz':28s} {sine:7.4f}\n  {'iso8608:C':28s} {rnd:7.4f}\n"
+          f"  {'bump 20 x 300 mm (grid)':28s} {bump:7.4f}")  # fmt: skip
 
     def ride_cost(road):
         lengths = (10.0, 40.0) if quick else (20.0, 120.0)
