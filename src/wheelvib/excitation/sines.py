@@ -134,7 +134,7 @@ def _sine_values(
     sin evaluated at theta_b + psi_j, and theta_b + psi_j differs from the exact argument
     w k dt + phi_p by the rounding of theta_b and psi_j, about eps |w t_k + phi_p|, i.e.
     the rounding the sample-by-sample argument fl(w fl(k dt)) + phi_p has itself. The
-    bound tested (``tests/excitation/test_sine_anchors.py``), against both that formula and
+    bound tested (``tests/excitation/test_road_inputs_margin.py``), against both that formula and
     an extended-precision reference: |difference| <= A_p eps (4 |w t_k + phi_p| + 16)
     (2e-13 A_p after 2 min at 2 Hz). The blocks are aligned on the global index, so
     chunks of any size and the whole record give the same numbers bit for bit.
