@@ -172,3 +172,15 @@ def test_output_arena_views_and_generated_inputs():
         generated_inputs(t, d, np.zeros((10, 1)), ("w",), "x", 1e-3)
     with pytest.raises(InputDataError):
         generated_inputs(t, np.zeros((9, 1)), np.zeros((9, 1)), ("w",), "x", 1e-3)
+
+
+@pytest.mark.parametrize(("n_total", "k0", "k1"), [(1000, 0, 1000), (60751, 61, 9721), (50, 7, 8)])
+def test_draw_band_skips_the_draws_outside_the_band(monkeypatch, n_total, k0, k1):
+    """The band's draws by advancing PCG64 past the others are the slice of one big draw,
+    and the stream goes on as after it."""
+    monkeypatch.setattr(roads, "_DRAW_BLOCK", 4096)
+    a, b = np.random.default_rng(11), np.random.default_rng(11)
+    got = roads._draw_band(a, n_total, k0, k1, 2.0 * np.pi)
+    ref = b.uniform(0.0, 2.0 * np.pi, size=n_total)[k0:k1]
+    np.testing.assert_array_equal(got, ref)
+    np.testing.assert_array_equal(a.uniform(0.0, 1.0, 5), b.uniform(0.0, 1.0, 5))

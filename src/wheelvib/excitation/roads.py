@@ -470,6 +470,15 @@ def _draw_band(rng: np.random.Generator, n_total: int, k0: int, k1: int, high: f
     A Generator's stream does not depend on how the draws are split into calls, so this
     equals slicing the single big draw (tested) without holding it.
     """
+    bg = rng.bit_generator
+    if type(bg) is np.random.PCG64:
+        # PCG64 gives a double from one 64-bit output: the draws outside the band are
+        # skipped by advancing the stream past them (the same numbers, fewer draws)
+        bg.advance(k0)
+        kept = [rng.uniform(0.0, high, size=min(_DRAW_BLOCK, k1 - b0)) for b0 in
+                range(k0, k1, _DRAW_BLOCK)]  # fmt: skip
+        bg.advance(n_total - k1)
+        return np.concatenate(kept) if kept else np.zeros(0)
     kept = []
     for b0 in range(0, n_total, _DRAW_BLOCK):
         b1 = min(n_total, b0 + _DRAW_BLOCK)
