@@ -29,8 +29,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from wheelvib.errors import ParameterError
-from wheelvib.excitation.base import DEFAULT_CHUNK_SAMPLES, WheelInputs, chunk_ranges
-from wheelvib.excitation.enveloping import EdgeProfile, envelope, enveloped_profile
+from wheelvib.excitation.base import (
+    DEFAULT_CHUNK_SAMPLES,
+    OutputArena,
+    WheelInputs,
+    chunk_ranges,
+    generated_inputs,
+)
+from wheelvib.excitation.enveloping import (
+    EdgeProfile,
+    _kink_compiled,
+    envelope,
+    enveloped_profile,
+)
 from wheelvib.excitation.events import RoadEvent, exact_centre_path
 from wheelvib.excitation.roads import (
     DEFAULT_WAVINESS,
@@ -38,6 +49,7 @@ from wheelvib.excitation.roads import (
     RandomProfile,
     class_value_m3,
     generate_profile,
+    sample_many,
 )
 from wheelvib.excitation.sines import n_time_samples, time_vector
 from wheelvib.io.profiles import MeasuredProfile
@@ -252,10 +264,12 @@ def random_road_inputs(
     t = time_vector(duration_s, dt_s)
     store = {} if samples is None else samples
     cache = {}
+    missing = [key for key in groups if key not in store]
+    fresh = dict(zip(missing, _sample_groups(profile, missing), strict=True))
     for key in groups:
         got = store.pop(key, None)  # re-inserted: the store's last entries are the latest
         if got is None:
-            got = enveloped_profile(profile, key[2]).sample(key[1], key[0])
+            got = fresh[key]
         store[key] = cache[key] = got
     disp = np.empty((n_t, len(layout.input_names)))
     vel = np.empty_like(disp)
@@ -351,18 +365,22 @@ def iter_random_road_inputs(
     bounds = _chunk_bounds(n_t, chunk_samples)
     desc = _random_description(profile, v, layout.wheelbase_m, exact)
     m = len(layout.input_names)
+    arena = OutputArena(n_t * (1 + 2 * m) + 64)
     if profile.n_points <= RANDOM_WHOLE_MAX_POINTS:
-        whole = {key: enveloped_profile(profile, key[2]).sample(key[1], key[0]) for key in groups}
+        whole = dict(zip(groups, _sample_groups(profile, list(groups)), strict=True))
         for k0, k1 in bounds:
-            disp = np.empty((k1 - k0, m))
-            vel = np.empty_like(disp)
+            disp = arena.empty((k1 - k0, m))
+            vel = arena.empty((k1 - k0, m))
             for p, (key, off) in enumerate(wheel):
                 h, dh = whole[key]
-                idx = (np.arange(k0, k1) + off) % profile.n_points
+                if off + k1 <= profile.n_points:  # the same numbers as the index modulo N
+                    idx = slice(off + k0, off + k1)
+                else:
+                    idx = (np.arange(k0, k1) + off) % profile.n_points
                 disp[:, p] = h[idx]
-                vel[:, p] = v * dh[idx]
-            yield WheelInputs(dt_s * np.arange(k0, k1), disp, vel, layout.input_names, desc,
-                              dt_s=dt_s)  # fmt: skip
+                np.multiply(dh[idx], v, out=vel[:, p])
+            yield generated_inputs(arena.arange_times(k0, k1, dt_s), disp, vel,
+                                   layout.input_names, desc, dt_s)  # fmt: skip
         return
     samplers = {r: BlockSampler(enveloped_profile(profile, r)) for r in {k[2] for k in groups}}
     K = next(iter(samplers.values())).K
@@ -370,13 +388,22 @@ def iter_random_road_inputs(
     grids = {key: _GridBlocks(samplers[key[2]], key[0], key[1], block) for key in groups}
     for k0, k1 in bounds:
         cache = {key: g.get(k0, k1 + groups[key]) for key, g in grids.items()}
-        disp = np.empty((k1 - k0, m))
-        vel = np.empty_like(disp)
+        disp = arena.empty((k1 - k0, m))
+        vel = arena.empty((k1 - k0, m))
         for p, (key, off) in enumerate(wheel):
             h, dh = cache[key]
             disp[:, p] = h[off : off + k1 - k0]
-            vel[:, p] = v * dh[off : off + k1 - k0]
-        yield WheelInputs(dt_s * np.arange(k0, k1), disp, vel, layout.input_names, desc, dt_s=dt_s)
+            np.multiply(dh[off : off + k1 - k0], v, out=vel[:, p])
+        yield generated_inputs(
+            arena.arange_times(k0, k1, dt_s), disp, vel, layout.input_names, desc, dt_s
+        )
+
+
+def _sample_groups(profile: RandomProfile, keys) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(heights, slopes) of the whole period for each (track, shift, radius) key:
+    ``enveloped_profile(profile, radius).sample(shift, track)``, batched (:func:`sample_many`)."""
+    envs = {r: enveloped_profile(profile, r) for r in {k[2] for k in keys}}
+    return sample_many([(envs[k[2]], k[1], k[0]) for k in keys])
 
 
 class _GridBlocks:
@@ -562,9 +589,45 @@ class _SpatialPlan:
             self.x0 = -L - self.pad * dx
         self.halo = int(math.ceil(r_max / dx)) + 2
         self.heights = heights
+        # the samples at which some wheel is within reach of where the road is not zero
+        # (heights.support_m, given by the events): elsewhere every wheel's input is 0
+        support = getattr(heights, "support_m", None)
+        self.live = None
+        if support is not None:
+            lo, hi = support
+            reach = r_max + (self.halo + 4) * dx
+            lags = np.asarray(layout.lag_m, float)
+            a = (lo - reach + float(lags.min())) / step if math.isfinite(lo) else -math.inf
+            b = (hi + reach + float(lags.max())) / step if math.isfinite(hi) else math.inf
+            self.live = (
+                max(0, math.floor(a) - 2) if math.isfinite(a) else 0,
+                min(self.n_t, math.ceil(b) + 3) if math.isfinite(b) else self.n_t,
+            )
 
-    def block(self, i0: int, i1: int) -> tuple[np.ndarray, np.ndarray]:
-        """(displacement, velocity), each (i1 - i0, m), at time samples i0 ... i1 - 1."""
+    def block(self, i0: int, i1: int, alloc=np.empty) -> tuple[np.ndarray, np.ndarray]:
+        """(displacement, velocity), each (i1 - i0, m), at time samples i0 ... i1 - 1
+        (``alloc(shape)``: where the two arrays are made, e.g. an :class:`OutputArena`).
+
+        Samples where no wheel is within reach of the support of the heights (the events'
+        extent, ``heights.support_m``) are 0, the numbers the envelope gives there (the
+        centre over a level road at 0 is (0 + R) - R = 0, its slope 0 / R): they are
+        filled, not computed; the others are computed as by :meth:`_block_all`."""
+        if self.live is None:
+            return self._block_all(i0, i1, alloc)
+        a, b = max(i0, self.live[0]), min(i1, self.live[1])
+        if a == i0 and b == i1:
+            return self._block_all(i0, i1, alloc)
+        n = len(self.layout.input_names)
+        disp, vel = alloc((i1 - i0, n)), alloc((i1 - i0, n))
+        disp.fill(0.0)
+        vel.fill(0.0)
+        if a < b:
+            disp[a - i0 : b - i0], vel[a - i0 : b - i0] = self._block_all(a, b)
+        return disp, vel
+
+    def _block_all(self, i0: int, i1: int, alloc=np.empty) -> tuple[np.ndarray, np.ndarray]:
+        """(displacement, velocity), each (i1 - i0, m), at time samples i0 ... i1 - 1,
+        every sample computed (grid, heights, envelopes)."""
         lay, v, dx, m = self.layout, self.v, self.dx, self.m
         t = self.dt_s * np.arange(i0, i1)
         if self.exact:
@@ -583,8 +646,8 @@ class _SpatialPlan:
         # one track for both sides when they are the same numbers (events, one-track
         # profiles): each wheel radius is enveloped once
         same_tracks = _same_values(hr, hl) and _same_values(dhr, dhl)
-        disp = np.empty((i1 - i0, len(lay.input_names)))
-        vel = np.empty_like(disp)
+        disp = alloc((i1 - i0, len(lay.input_names)))
+        vel = alloc((i1 - i0, len(lay.input_names)))
         cache: dict[tuple[int, float | None], tuple[np.ndarray, np.ndarray]] = {}
         for p in range(len(lay.input_names)):
             track, radius = int(lay.track[p]), lay.radius_m[p]
@@ -666,17 +729,43 @@ def impulse_consistent_velocity(
     ndarray
         The velocities (a new array; ``vel`` is not changed).
     """
-    n = disp.shape[0]
     out = vel.copy()
-    if n < 3:
-        return out
-    step = abs(speed_m_s) * dt_s
-    slope = vel / speed_m_s
+    _impulse_fix(disp, out, np.arange(disp.shape[1]), np.asarray(radii, float), speed_m_s,
+                 dt_s, first, n_total)  # fmt: skip
+    return out
+
+
+def _kinks(vel, cols, radii, speed_m_s, threshold):
+    """(rows, columns of ``cols``) of the kinks of :func:`impulse_consistent_velocity`, in
+    numpy's row-major order (the compiled pass where numba is, numpy passes otherwise)."""
+    n = vel.shape[0]
+    if _kink_compiled is not None:
+        vel = np.ascontiguousarray(vel)
+        rows_out = np.empty((n - 1) * cols.size, dtype=np.int64)
+        cols_out = np.empty_like(rows_out)
+        k = _kink_compiled(vel, np.asarray(cols, np.int64), radii, float(speed_m_s),
+                           float(threshold), rows_out, cols_out)  # fmt: skip
+        rows, q = rows_out[:k], cols_out[:k]
+        order = np.lexsort((q, rows))
+        return rows[order], q[order]
+    slope = vel[:, cols] / speed_m_s
     u = slope * radii / np.sqrt(1.0 + slope * slope)
-    jump = np.abs(np.diff(u, axis=0)) > 1.5 * step  # a kink between rows r and r + 1
-    rows, cols = np.nonzero(jump)
+    jump = np.abs(np.diff(u, axis=0)) > threshold  # a kink between rows r and r + 1
+    return np.nonzero(jump)
+
+
+def _impulse_fix(disp, vel, cols, radii, speed_m_s, dt_s, first=0, n_total=None) -> None:
+    """:func:`impulse_consistent_velocity` in place on the columns ``cols`` of ``vel``
+    (every corrected value is computed from the uncorrected ones before any is written:
+    the same numbers as the copy)."""
+    n = disp.shape[0]
+    if n < 3:
+        return
+    step = abs(speed_m_s) * dt_s
+    rows, q = _kinks(vel, cols, radii, speed_m_s, 1.5 * step)
     if rows.size == 0:
-        return out
+        return
+    cols = np.asarray(cols)[q]
     y0, y1 = disp[rows, cols], disp[rows + 1, cols]
     v0, v1 = vel[rows, cols], vel[rows + 1, cols]
     # the kink's time after row r: where the two tangents meet
@@ -689,10 +778,9 @@ def impulse_consistent_velocity(
     if n_total is not None:
         ok &= index <= n_total - 2
     near, cols = near[ok], cols[ok]
-    out[near, cols] = (disp[near + 1, cols] - disp[near - 1, cols]) / dt_s - 0.5 * (
+    vel[near, cols] = (disp[near + 1, cols] - disp[near - 1, cols]) / dt_s - 0.5 * (
         vel[near - 1, cols] + vel[near + 1, cols]
     )
-    return out
 
 
 class _EdgePlan:
@@ -735,8 +823,9 @@ class _EdgePlan:
             first.append(same[0] if same else p)
         self.first = np.array(first, dtype=np.int64)
 
-    def block(self, i0: int, i1: int) -> tuple[np.ndarray, np.ndarray]:
-        """(displacement, velocity), each (i1 - i0, m), at time samples i0 ... i1 - 1.
+    def block(self, i0: int, i1: int, alloc=np.empty) -> tuple[np.ndarray, np.ndarray]:
+        """(displacement, velocity), each (i1 - i0, m), at time samples i0 ... i1 - 1
+        (``alloc(shape)``: where the arrays are made, e.g. an :class:`OutputArena`).
 
         The displacement is the closed-form path; so is the velocity except at the sample
         nearest each kink of the path, where it is the impulse-consistent value of
@@ -744,19 +833,17 @@ class _EdgePlan:
         so chunks are bit for bit the whole run)."""
         m = self.radii.size
         lo, hi = i0 - 1, i1 + 1
-        disp = np.empty((hi - lo, m))
-        vel = np.empty_like(disp)
+        disp = alloc((hi - lo, m))
+        vel = alloc((hi - lo, m))
         self.path.fill(lo, hi, self.radii, self.delay, self.lag, self.first, self.v,
                        self.dt_s, self.exact, disp, vel)  # fmt: skip
         if self.impulse_consistent:
-            # on the distinct wheels only (left and right read the same numbers)
+            # on the distinct wheels only (left and right read the same numbers), in place
             own = np.flatnonzero(self.first == np.arange(m))
-            fixed = impulse_consistent_velocity(
-                disp[:, own], vel[:, own], self.radii[own], self.v, self.dt_s, first=lo,
-                n_total=self.n_t,
-            )  # fmt: skip
-            vel[:, own] = fixed
-            vel = vel[:, self.first]
+            _impulse_fix(disp, vel, own, self.radii[own], self.v, self.dt_s, first=lo,
+                         n_total=self.n_t)  # fmt: skip
+            for p in np.flatnonzero(self.first != np.arange(m)).tolist():
+                vel[:, p] = vel[:, self.first[p]]
         return disp[1:-1], vel[1:-1]
 
 
@@ -842,10 +929,11 @@ def iter_spatial_inputs(
     """
     plan = _SpatialPlan(model, heights, speed_m_s, duration_s, dt_s, smooth, dx_max_m, layout)
     desc = _spatial_description(plan, description)
+    arena = OutputArena(plan.n_t * (1 + 2 * len(plan.layout.input_names)) + 64)
     for i0, i1 in _chunk_bounds(plan.n_t, chunk_samples):
-        disp, vel = plan.block(i0, i1)
-        yield WheelInputs(
-            dt_s * np.arange(i0, i1), disp, vel, plan.layout.input_names, desc, dt_s=dt_s
+        disp, vel = plan.block(i0, i1, arena.empty)
+        yield generated_inputs(
+            arena.arange_times(i0, i1, dt_s), disp, vel, plan.layout.input_names, desc, dt_s
         )
 
 
@@ -883,6 +971,7 @@ def _check_events(model: Model, events: Sequence[RoadEvent]):
             dh += b
         return h, h, dh, dh
 
+    heights.support_m = _events_support(events)
     smooth = all(ev.smooth for ev in events)
     path = exact_centre_path(events)
     desc = " + ".join(
@@ -895,6 +984,17 @@ def _check_events(model: Model, events: Sequence[RoadEvent]):
         for ev in events
     )
     return heights, smooth, desc, path
+
+
+def _events_support(events: Sequence[RoadEvent]) -> tuple[float, float]:
+    """(lo, hi) [m]: outside it the summed heights of ``events`` are 0 (a bump, pothole or
+    threshold spans [at, at + length]; a curb, drop or joints start at ``at`` and go on)."""
+    lo, hi = math.inf, -math.inf
+    for ev in events:
+        lo = min(lo, float(ev.at_m))
+        finite = ev.kind in ("bump", "pothole", "threshold")
+        hi = max(hi, float(ev.at_m + ev.length_m) if finite else math.inf)
+    return lo, hi
 
 
 def event_inputs(
@@ -995,10 +1095,12 @@ def _iter_edge_inputs(
 ):  # fmt: skip
     plan = _EdgePlan(model, path, speed_m_s, duration_s, dt_s, layout, impulse_consistent)
     desc = _spatial_description(plan, desc)
+    m = len(plan.layout.input_names)
+    arena = OutputArena(plan.n_t * (1 + 2 * m) + 4096)  # + the halo rows of each chunk
     for i0, i1 in _chunk_bounds(plan.n_t, chunk_samples):
-        disp, vel = plan.block(i0, i1)
-        yield WheelInputs(
-            dt_s * np.arange(i0, i1), disp, vel, plan.layout.input_names, desc, dt_s=dt_s
+        disp, vel = plan.block(i0, i1, arena.empty)
+        yield generated_inputs(
+            arena.arange_times(i0, i1, dt_s), disp, vel, plan.layout.input_names, desc, dt_s
         )
 
 
