@@ -214,9 +214,12 @@ def _lanes_core(
             ist[I_STAT] += 1
         if nsec > 0:
             for w in range(nw):
-                o = wb[w] * LANES
+                # unsigned indices: no negative-index wraparound, so the four lanes of a
+                # body are one adjacent load (fused._lanes4)
+                o = np.uint64(wb[w]) * np.uint64(LANES)
+                d = np.uint64(w) * np.uint64(LANES)
                 for q in range(LANES):
-                    wv[w * LANES + q] = out[o + q]
+                    wv[d + np.uint64(q)] = out[o + np.uint64(q)]
             for s in range(nsec):
                 b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
                 for t in range(nwl):
@@ -226,14 +229,15 @@ def _lanes_core(
                     z2[s, t] = b2 * xc - a2 * y
                     wv[t] = y
             pos = ist[I_POS]
+            pu = np.uint64(pos)
             for t in range(nwl):
                 y = wv[t]
                 sq = y * y
                 w_blk2[t] += sq
                 w_blk4[t] += sq * sq
                 w_peak[t] = np.maximum(w_peak[t], abs(y))
-                w_win[t] += sq - ringf[pos, t]
-                ringf[pos, t] = sq
+                w_win[t] += sq - ringf[pu, t]
+                ringf[pu, t] = sq
             pos += 1
             if pos == m:
                 pos = 0

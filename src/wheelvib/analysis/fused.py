@@ -175,31 +175,46 @@ def _moments1(y, b2, b4, pk, win, old):  # pragma: no cover - compiled
 
 
 @njit_inline
+def _lanes4(i):  # pragma: no cover - compiled
+    """The indices i .. i + 3 as unsigned integers (i >= 0). numba wraps a negative signed
+    index around (x[-1] is the last element), which gives every lane of a group its own
+    select (a ``cmov``) and hides from LLVM that the four loads are adjacent; an unsigned
+    index has no wraparound, so the SLP vectoriser can pack the four lanes (module step,
+    ``_addpair4``, the same for the solve)."""
+    i0 = np.uint64(i)
+    return i0, i0 + np.uint64(1), i0 + np.uint64(2), i0 + np.uint64(3)
+
+
+@njit_inline
 def _weigh4(out, sos, z1, z2, ring, pos, wb2, wb4, wpk, wwin, i):  # pragma: no cover
     """Lanes i .. i + 3 of one sample: the weighting sections (``sos``, states ``z1``,
     ``z2`` (n_sec, npad)) on out[i:i+4], then a_w^2, a_w^4, peak |a_w| and the running
-    window sum into ``wb2``, ``wb4``, ``wpk``, ``wwin``, the squares into ring[pos]."""
-    y0, y1, y2, y3 = out[i], out[i + 1], out[i + 2], out[i + 3]
+    window sum into ``wb2``, ``wb4``, ``wpk``, ``wwin``, the squares into ring[pos]
+    (``pos`` >= 0; every index unsigned: :func:`_lanes4`)."""
+    i0, i1, i2, i3 = _lanes4(i)
+    y0, y1, y2, y3 = out[i0], out[i1], out[i2], out[i3]
     for s in range(sos.shape[0]):
-        b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
-        p0, p1, p2, p3 = z1[s, i], z1[s, i + 1], z1[s, i + 2], z1[s, i + 3]
-        q0, q1, q2, q3 = z2[s, i], z2[s, i + 1], z2[s, i + 2], z2[s, i + 3]
+        su = np.uint64(s)
+        b0, b1, b2, a1, a2 = sos[su, 0], sos[su, 1], sos[su, 2], sos[su, 4], sos[su, 5]
+        p0, p1, p2, p3 = z1[su, i0], z1[su, i1], z1[su, i2], z1[su, i3]
+        q0, q1, q2, q3 = z2[su, i0], z2[su, i1], z2[su, i2], z2[su, i3]
         y0, p0, q0 = _section1(y0, p0, q0, b0, b1, b2, a1, a2)
         y1, p1, q1 = _section1(y1, p1, q1, b0, b1, b2, a1, a2)
         y2, p2, q2 = _section1(y2, p2, q2, b0, b1, b2, a1, a2)
         y3, p3, q3 = _section1(y3, p3, q3, b0, b1, b2, a1, a2)
-        z1[s, i], z1[s, i + 1], z1[s, i + 2], z1[s, i + 3] = p0, p1, p2, p3
-        z2[s, i], z2[s, i + 1], z2[s, i + 2], z2[s, i + 3] = q0, q1, q2, q3
-    r0, r1, r2, r3 = ring[pos, i], ring[pos, i + 1], ring[pos, i + 2], ring[pos, i + 3]
-    c0 = _moments1(y0, wb2[i], wb4[i], wpk[i], wwin[i], r0)
-    c1 = _moments1(y1, wb2[i + 1], wb4[i + 1], wpk[i + 1], wwin[i + 1], r1)
-    c2 = _moments1(y2, wb2[i + 2], wb4[i + 2], wpk[i + 2], wwin[i + 2], r2)
-    c3 = _moments1(y3, wb2[i + 3], wb4[i + 3], wpk[i + 3], wwin[i + 3], r3)
-    wb2[i], wb2[i + 1], wb2[i + 2], wb2[i + 3] = c0[0], c1[0], c2[0], c3[0]
-    wb4[i], wb4[i + 1], wb4[i + 2], wb4[i + 3] = c0[1], c1[1], c2[1], c3[1]
-    wpk[i], wpk[i + 1], wpk[i + 2], wpk[i + 3] = c0[2], c1[2], c2[2], c3[2]
-    wwin[i], wwin[i + 1], wwin[i + 2], wwin[i + 3] = c0[3], c1[3], c2[3], c3[3]
-    ring[pos, i], ring[pos, i + 1], ring[pos, i + 2], ring[pos, i + 3] = c0[4], c1[4], c2[4], c3[4]
+        z1[su, i0], z1[su, i1], z1[su, i2], z1[su, i3] = p0, p1, p2, p3
+        z2[su, i0], z2[su, i1], z2[su, i2], z2[su, i3] = q0, q1, q2, q3
+    pu = np.uint64(pos)
+    r0, r1, r2, r3 = ring[pu, i0], ring[pu, i1], ring[pu, i2], ring[pu, i3]
+    c0 = _moments1(y0, wb2[i0], wb4[i0], wpk[i0], wwin[i0], r0)
+    c1 = _moments1(y1, wb2[i1], wb4[i1], wpk[i1], wwin[i1], r1)
+    c2 = _moments1(y2, wb2[i2], wb4[i2], wpk[i2], wwin[i2], r2)
+    c3 = _moments1(y3, wb2[i3], wb4[i3], wpk[i3], wwin[i3], r3)
+    wb2[i0], wb2[i1], wb2[i2], wb2[i3] = c0[0], c1[0], c2[0], c3[0]
+    wb4[i0], wb4[i1], wb4[i2], wb4[i3] = c0[1], c1[1], c2[1], c3[1]
+    wpk[i0], wpk[i1], wpk[i2], wpk[i3] = c0[2], c1[2], c2[2], c3[2]
+    wwin[i0], wwin[i1], wwin[i2], wwin[i3] = c0[3], c1[3], c2[3], c3[3]
+    ring[pu, i0], ring[pu, i1], ring[pu, i2], ring[pu, i3] = c0[4], c1[4], c2[4], c3[4]
 
 
 @njit_inline
@@ -210,25 +225,28 @@ def _stat1(xi, yi, xp, x2, ap, a2):  # pragma: no cover - compiled
 
 @njit_inline
 def _stat4(x, out, xpk, xb2, apk, ab2, i):  # pragma: no cover - compiled
-    """:func:`_stat1` of lanes i .. i + 3 into ``xpk``, ``xb2``, ``apk``, ``ab2``."""
-    c0 = _stat1(x[i], out[i], xpk[i], xb2[i], apk[i], ab2[i])
-    c1 = _stat1(x[i + 1], out[i + 1], xpk[i + 1], xb2[i + 1], apk[i + 1], ab2[i + 1])
-    c2 = _stat1(x[i + 2], out[i + 2], xpk[i + 2], xb2[i + 2], apk[i + 2], ab2[i + 2])
-    c3 = _stat1(x[i + 3], out[i + 3], xpk[i + 3], xb2[i + 3], apk[i + 3], ab2[i + 3])
-    xpk[i], xpk[i + 1], xpk[i + 2], xpk[i + 3] = c0[0], c1[0], c2[0], c3[0]
-    xb2[i], xb2[i + 1], xb2[i + 2], xb2[i + 3] = c0[1], c1[1], c2[1], c3[1]
-    apk[i], apk[i + 1], apk[i + 2], apk[i + 3] = c0[2], c1[2], c2[2], c3[2]
-    ab2[i], ab2[i + 1], ab2[i + 2], ab2[i + 3] = c0[3], c1[3], c2[3], c3[3]
+    """:func:`_stat1` of lanes i .. i + 3 into ``xpk``, ``xb2``, ``apk``, ``ab2``
+    (unsigned indices: :func:`_lanes4`)."""
+    i0, i1, i2, i3 = _lanes4(i)
+    c0 = _stat1(x[i0], out[i0], xpk[i0], xb2[i0], apk[i0], ab2[i0])
+    c1 = _stat1(x[i1], out[i1], xpk[i1], xb2[i1], apk[i1], ab2[i1])
+    c2 = _stat1(x[i2], out[i2], xpk[i2], xb2[i2], apk[i2], ab2[i2])
+    c3 = _stat1(x[i3], out[i3], xpk[i3], xb2[i3], apk[i3], ab2[i3])
+    xpk[i0], xpk[i1], xpk[i2], xpk[i3] = c0[0], c1[0], c2[0], c3[0]
+    xb2[i0], xb2[i1], xb2[i2], xb2[i3] = c0[1], c1[1], c2[1], c3[1]
+    apk[i0], apk[i1], apk[i2], apk[i3] = c0[2], c1[2], c2[2], c3[2]
+    ab2[i0], ab2[i1], ab2[i2], ab2[i3] = c0[3], c1[3], c2[3], c3[3]
 
 
 @njit_inline
 def _max4(wmax, wwin, i):  # pragma: no cover - compiled
-    """wmax[i:i+4] = max(wmax, wwin) lane by lane."""
-    m0 = max(wmax[i], wwin[i])
-    m1 = max(wmax[i + 1], wwin[i + 1])
-    m2 = max(wmax[i + 2], wwin[i + 2])
-    m3 = max(wmax[i + 3], wwin[i + 3])
-    wmax[i], wmax[i + 1], wmax[i + 2], wmax[i + 3] = m0, m1, m2, m3
+    """wmax[i:i+4] = max(wmax, wwin) lane by lane (unsigned indices: :func:`_lanes4`)."""
+    i0, i1, i2, i3 = _lanes4(i)
+    m0 = max(wmax[i0], wwin[i0])
+    m1 = max(wmax[i1], wwin[i1])
+    m2 = max(wmax[i2], wwin[i2])
+    m3 = max(wmax[i3], wwin[i3])
+    wmax[i0], wmax[i1], wmax[i2], wmax[i3] = m0, m1, m2, m3
 
 
 def _fused_core(
