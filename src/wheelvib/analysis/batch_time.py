@@ -72,6 +72,7 @@ from wheelvib.analysis.fused import (
     finalize,
     flush_tiny,
     new_metric_state,
+    weigh4_at,
     weighting_sections,
     window_samples,
 )
@@ -166,7 +167,6 @@ def _lanes_core(
     xtf = xt.reshape(nl)
     vtf = vt.reshape(nl)
     anf = an.reshape(nl)
-    wv = np.zeros(nwl)
     z1 = np.empty((nsec, nwl))
     z2 = np.empty((nsec, nwl))
     ringf = ring.reshape((m, nwl))
@@ -213,31 +213,15 @@ def _lanes_core(
                 a_blk2[t] += yi * yi
             ist[I_STAT] += 1
         if nsec > 0:
-            for w in range(nw):
-                # unsigned indices: no negative-index wraparound, so the four lanes of a
-                # body are one adjacent load (fused._lanes4)
-                o = np.uint64(wb[w]) * np.uint64(LANES)
-                d = np.uint64(w) * np.uint64(LANES)
-                for q in range(LANES):
-                    wv[d + np.uint64(q)] = out[o + np.uint64(q)]
-            for s in range(nsec):
-                b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
-                for t in range(nwl):
-                    xc = wv[t]
-                    y = b0 * xc + z1[s, t]
-                    z1[s, t] = b1 * xc - a1 * y + z2[s, t]
-                    z2[s, t] = b2 * xc - a2 * y
-                    wv[t] = y
+            # each weighted body's four configurations as one group of four lanes, in
+            # registers from section to section (fused.weigh4_at: the operations of the
+            # flat loops this replaced, lane by lane)
             pos = ist[I_POS]
-            pu = np.uint64(pos)
-            for t in range(nwl):
-                y = wv[t]
-                sq = y * y
-                w_blk2[t] += sq
-                w_blk4[t] += sq * sq
-                w_peak[t] = np.maximum(w_peak[t], abs(y))
-                w_win[t] += sq - ringf[pu, t]
-                ringf[pu, t] = sq
+            for w in range(nw):
+                weigh4_at(
+                    out, wb[w] * LANES, sos, z1, z2, ringf, pos,
+                    w_blk2, w_blk4, w_peak, w_win, w * LANES,
+                )  # fmt: skip
             pos += 1
             if pos == m:
                 pos = 0
