@@ -104,17 +104,27 @@ OUTPUTS = ("displacement", "velocity", "acceleration")
 def _write_sample(k, x, v, a, r, hht, sel, X, V, Acc, direct):  # pragma: no cover - compiled
     """Row k of the outputs: columns ``sel`` of x, v and the acceleration written out, r
     (the equilibrium acceleration, which :func:`wheelvib.analysis.step.finish` keeps equal
-    to a for plain Newmark); an output with 0 rows is not written. ``a``, ``hht`` and
-    ``direct`` are not needed any more (kept for the callers). No ``if``: the output
-    counts are products (module :mod:`wheelvib.analysis.step`, "the helpers hold no if")."""
+    to a for plain Newmark); an output with 0 rows is not written. ``a`` and ``hht`` are
+    not needed any more (kept for the callers). With ``direct`` (every output, every body
+    in model order: :func:`_direct_output`) the rows are plain copies, which compile to
+    vector loads and stores (a third of the stores of the gathers through ``sel``). No
+    ``if``: the output counts are products (module :mod:`wheelvib.analysis.step`, "the
+    helpers hold no if")."""
+    d = sel.shape[0] * int(direct)
     nx = min(X.shape[0], 1) * sel.shape[0]
     nv = min(V.shape[0], 1) * sel.shape[0]
     na = min(Acc.shape[0], 1) * sel.shape[0]
-    for i in range(nx):
+    for i in range(d):
+        X[k, i] = x[i]
+    for i in range(d):
+        V[k, i] = v[i]
+    for i in range(d):
+        Acc[k, i] = r[i]
+    for i in range(d, nx):
         X[k, i] = x[sel[i]]
-    for i in range(nv):
+    for i in range(d, nv):
         V[k, i] = v[sel[i]]
-    for i in range(na):
+    for i in range(d, na):
         Acc[k, i] = r[sel[i]]
 
 

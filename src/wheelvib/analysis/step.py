@@ -210,22 +210,24 @@ def _mul4(s, f):  # pragma: no cover - compiled
 def _addpair4(s, P, o, j, i, u, w):  # pragma: no cover - compiled
     """(s + P[j, i:i+4] u) + P[o + j, i:i+4] w: one column pair of :func:`solve`, four
     lanes, as two multiply-adds on the sum."""
+    oj = np.uint64(o) + np.uint64(j)
     return (
-        (s[0] + P[j, i] * u) + P[o + j, i] * w,
-        (s[1] + P[j, i + 1] * u) + P[o + j, i + 1] * w,
-        (s[2] + P[j, i + 2] * u) + P[o + j, i + 2] * w,
-        (s[3] + P[j, i + 3] * u) + P[o + j, i + 3] * w,
+        (s[0] + P[j, i] * u) + P[oj, i] * w,
+        (s[1] + P[j, i + 1] * u) + P[oj, i + 1] * w,
+        (s[2] + P[j, i + 2] * u) + P[oj, i + 2] * w,
+        (s[3] + P[j, i + 3] * u) + P[oj, i + 3] * w,
     )
 
 
 @njit_inline
 def _subpair4(s, P, o, j, i, x, v):  # pragma: no cover - compiled
     """(s - P[j, i:i+4] x) - P[o + j, i:i+4] v (:func:`_addpair4`)."""
+    oj = np.uint64(o) + np.uint64(j)
     return (
-        (s[0] - P[j, i] * x) - P[o + j, i] * v,
-        (s[1] - P[j, i + 1] * x) - P[o + j, i + 1] * v,
-        (s[2] - P[j, i + 2] * x) - P[o + j, i + 2] * v,
-        (s[3] - P[j, i + 3] * x) - P[o + j, i + 3] * v,
+        (s[0] - P[j, i] * x) - P[oj, i] * v,
+        (s[1] - P[j, i + 1] * x) - P[oj, i + 1] * v,
+        (s[2] - P[j, i + 2] * x) - P[oj, i + 2] * v,
+        (s[3] - P[j, i + 3] * x) - P[oj, i + 3] * v,
     )
 
 
@@ -396,22 +398,24 @@ LANES = 4
 @njit_inline
 def _substate_lanes(s, P, n, j, i, xt, vt):  # pragma: no cover - compiled
     """State column pair j of row i, every lane, off the sums s (:func:`_subpair4`)."""
+    nj = np.uint64(n) + np.uint64(j)
     return (
-        (s[0] - P[j, i, 0] * xt[j, 0]) - P[n + j, i, 0] * vt[j, 0],
-        (s[1] - P[j, i, 1] * xt[j, 1]) - P[n + j, i, 1] * vt[j, 1],
-        (s[2] - P[j, i, 2] * xt[j, 2]) - P[n + j, i, 2] * vt[j, 2],
-        (s[3] - P[j, i, 3] * xt[j, 3]) - P[n + j, i, 3] * vt[j, 3],
+        (s[0] - P[j, i, 0] * xt[j, 0]) - P[nj, i, 0] * vt[j, 0],
+        (s[1] - P[j, i, 1] * xt[j, 1]) - P[nj, i, 1] * vt[j, 1],
+        (s[2] - P[j, i, 2] * xt[j, 2]) - P[nj, i, 2] * vt[j, 2],
+        (s[3] - P[j, i, 3] * xt[j, 3]) - P[nj, i, 3] * vt[j, 3],
     )
 
 
 @njit_inline
 def _addin_lanes(s, P, p, j, i, uj, wj):  # pragma: no cover - compiled
     """Input column pair j of row i, every lane, onto the sums s (:func:`_addpair4`)."""
+    pj = np.uint64(p) + np.uint64(j)
     return (
-        (s[0] + P[j, i, 0] * uj) + P[p + j, i, 0] * wj,
-        (s[1] + P[j, i, 1] * uj) + P[p + j, i, 1] * wj,
-        (s[2] + P[j, i, 2] * uj) + P[p + j, i, 2] * wj,
-        (s[3] + P[j, i, 3] * uj) + P[p + j, i, 3] * wj,
+        (s[0] + P[j, i, 0] * uj) + P[pj, i, 0] * wj,
+        (s[1] + P[j, i, 1] * uj) + P[pj, i, 1] * wj,
+        (s[2] + P[j, i, 2] * uj) + P[pj, i, 2] * wj,
+        (s[3] + P[j, i, 3] * uj) + P[pj, i, 3] * wj,
     )
 
 
