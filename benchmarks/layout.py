@@ -27,6 +27,12 @@ is what packs an unrolled constant-length lane loop. The batch's lane kernel
 (``analysis/step.py`` ``*_lanes`` helpers, ``analysis/batch_time.py`` ``_lanes_core``) keeps
 its accumulators in registers, compiles with SLP on, and is measured as the whole step by
 ``benchmarks/speed.py`` ``batch_time`` (``layouts_us_per_configuration_step``).
+
+``python benchmarks/layout.py --step`` times the step itself as the kernels compose it
+(:mod:`wheelvib.analysis.step`: predict, solve, correct, finish; no outputs, no metrics)
+on the 13-DOF model over a 5 Hz 1 - cos road, in both layouts: one configuration (16 body
+lanes) and LANES configurations side by side (``solve_lanes``), CPU time, median of the
+repeats (docs/performance.md, "The solve, third round").
 """
 
 from __future__ import annotations
@@ -65,6 +71,86 @@ def body_lanes(PsT, xt, vt, an, reps):  # pragma: no cover - benchmark
                 an[i] -= PsT[j, i] * xj + PsT[n + j, i] * vj
 
 
+def _step_loops():
+    """The bare step loops of both layouts, compiled as the wheelvib kernels are."""
+    from wheelvib.analysis.step import correct, finish, predict, solve, solve_lanes
+    from wheelvib.jit import njit_contract
+
+    def single(PuT, PsT, PrT, c, U, U2, x, v, a, r):  # pragma: no cover - benchmark
+        xt = np.zeros(x.shape[0])
+        vt = np.zeros(x.shape[0])
+        an = np.zeros(x.shape[0])
+        for k in range(1, U.shape[0]):
+            predict(c, x, v, a, xt, vt, an)
+            solve(PuT, PsT, PrT, c, U, U2, k, xt, vt, r, an)
+            correct(c, x, v, xt, vt, an)
+            finish(c, a, r, an)
+
+    def lanes(PuT, PsT, PrT, c, U, U2, x, v, a, r):  # pragma: no cover - benchmark
+        n, nq = x.shape
+        xf, vf, af, rf = x.reshape(n * nq), v.reshape(n * nq), a.reshape(n * nq), r.reshape(n * nq)
+        xt = np.zeros((n, nq))
+        vt = np.zeros((n, nq))
+        an = np.zeros((n, nq))
+        xtf, vtf, anf = xt.reshape(n * nq), vt.reshape(n * nq), an.reshape(n * nq)
+        for k in range(1, U.shape[0]):
+            predict(c, xf, vf, af, xtf, vtf, anf)
+            solve_lanes(PuT, PsT, PrT, c, U, U2, k, xt, vt, r, an)
+            correct(c, xf, vf, xtf, vtf, anf)
+            finish(c, af, rf, anf)
+
+    return njit_contract(single), njit_contract(lanes)
+
+
+def step_main(steps: int = 200_000, repeats: int = 7) -> None:
+    """ns per step of one configuration and per configuration-step of the lanes."""
+    import statistics
+
+    from peers import make_problem
+
+    from wheelvib.analysis import batch, batch_time, fast
+    from wheelvib.analysis.newmark import get_scheme
+    from wheelvib.analysis.step import LANES as Q
+    from wheelvib.model import assemble, default_model
+
+    model = default_model()
+    system = assemble(model)
+    n = system.n_bodies
+    p = make_problem(system, steps)
+    U, U2 = np.ascontiguousarray(p.y0), np.ascontiguousarray(p.y0dot)
+    kern = fast.base_kernel(system, p.dt, "average")
+    s_args = (*kern.padded(), kern.coefficients, U, U2)
+    s_state = kern.padded_state(*kern.initial_state(np.concatenate([U[0], U2[0]])))
+    k7 = np.random.default_rng(0).uniform(1.5e4, 8e4, Q)
+    mats, _, _ = batch_time.stacked_matrices(
+        batch.stack_systems(model, {"k7.stiffness_n_per_m": k7})
+    )
+    PuT, PsT, _, coef, npad = batch_time._step_maps(mats, p.dt, get_scheme("average"))
+    n_lane = steps // Q
+
+    def lane(arr):  # (Q, ..., npad) -> (..., n, Q)
+        return np.ascontiguousarray(np.moveaxis(arr[..., :n], 0, -1))
+
+    l_args = (lane(PuT), lane(PsT), np.zeros((0, n, Q)), coef, U[:n_lane], U2[:n_lane])
+    u0 = np.concatenate([U[0], U2[0]])
+    l_state = tuple(lane(z) for z in batch_time._initial_states(mats, u0, None, None, npad))
+    single, lanes = _step_loops()
+    runs = {"one configuration (ns/step)": [], f"lanes of {Q} (ns/configuration-step)": []}
+    for rep in range(repeats + 1):
+        for out, (f, args, state, per) in zip(
+            runs.values(),
+            ((single, s_args, s_state, steps), (lanes, l_args, l_state, n_lane * Q)),
+            strict=True,
+        ):
+            st = [z.copy() for z in state]
+            t0 = time.process_time()
+            f(*args, *st)
+            if rep:  # the first call compiles
+                out.append((time.process_time() - t0) / per * 1e9)
+    for name, out in runs.items():
+        print(f"step alone, {name}: median {statistics.median(out):.1f}, min {min(out):.1f}")
+
+
 def main() -> None:
     n, npad = 13, 16
     rng = np.random.default_rng(0)
@@ -96,4 +182,6 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    step_main() if "--step" in sys.argv[1:] else main()

@@ -253,26 +253,90 @@ def _store4(an, i, s):  # pragma: no cover - compiled
     an[i + 3] = s[3]
 
 
+def _column_sums(inputs, state):
+    """The solve's schedule of sums, written once for every layout: ``inputs`` and
+    ``state`` add one column (input pair, state pair) to a set of accumulators (a tuple of
+    4-lane tuples, or one float), and this schedule calls them in the order of
+    :func:`solve`: the even columns j into one sum e, the odd into o (a last odd column into
+    e), inputs first, then the state. Returns (e, o). The layouts differ only in the column
+    helpers: 16 body lanes of one configuration (:func:`_in16`, :func:`_st16`), one
+    body lane (:func:`_in1`, :func:`_st1`), four rows of LANES configurations
+    (:func:`_in_rows4`, :func:`_st_rows4`) or one row (:func:`_in_row1`,
+    :func:`_st_row1`). Each helper is a compile-time constant of the returned function
+    (a closure over numba dispatchers, inlined like every helper here), so the compiled
+    code is that of the schedule written out for each layout."""
+
+    @njit_inline
+    def sums(PuT, PsT, U, U2, k, xt, vt, i, zero):  # pragma: no cover - compiled
+        n = PsT.shape[0] // 2
+        p = U.shape[1]
+        e = zero
+        o = zero
+        for h in range(p // 2):
+            j = 2 * h
+            e = inputs(e, PuT, p, U[k, j], U2[k, j], j, i)
+            o = inputs(o, PuT, p, U[k, j + 1], U2[k, j + 1], j + 1, i)
+        for j in range(2 * (p // 2), p):
+            e = inputs(e, PuT, p, U[k, j], U2[k, j], j, i)
+        for h in range(n // 2):
+            j = 2 * h
+            e = state(e, PsT, n, xt, vt, j, i)
+            o = state(o, PsT, n, xt, vt, j + 1, i)
+        for j in range(2 * (n // 2), n):
+            e = state(e, PsT, n, xt, vt, j, i)
+        return e, o
+
+    return sums
+
+
+@njit_inline
+def _in1(e, P, p, u, w, j, i):  # pragma: no cover - compiled
+    """Input column pair j of body lane i onto the sum e (:func:`_addpair4`, one lane)."""
+    return (e + P[j, i] * u) + P[np.uint64(p) + np.uint64(j), i] * w
+
+
+@njit_inline
+def _st1(e, P, n, xt, vt, j, i):  # pragma: no cover - compiled
+    """State column pair j of body lane i off the sum e (:func:`_subpair4`, one lane)."""
+    return (e - P[j, i] * xt[j]) - P[np.uint64(n) + np.uint64(j), i] * vt[j]
+
+
+@njit_inline
+def _in16(e, P, p, u, w, j, i):  # pragma: no cover - compiled
+    """Input column pair j of body lanes i .. i + 15 onto the four sums e."""
+    return (
+        _addpair4(e[0], P, p, j, i, u, w),
+        _addpair4(e[1], P, p, j, i + 4, u, w),
+        _addpair4(e[2], P, p, j, i + 8, u, w),
+        _addpair4(e[3], P, p, j, i + 12, u, w),
+    )
+
+
+@njit_inline
+def _st16(e, P, n, xt, vt, j, i):  # pragma: no cover - compiled
+    """State column pair j of body lanes i .. i + 15 off the four sums e (x~_j, v~_j
+    broadcast)."""
+    x = xt[j]
+    v = vt[j]
+    return (
+        _subpair4(e[0], P, n, j, i, x, v),
+        _subpair4(e[1], P, n, j, i + 4, x, v),
+        _subpair4(e[2], P, n, j, i + 8, x, v),
+        _subpair4(e[3], P, n, j, i + 12, x, v),
+    )
+
+
+_sums1 = _column_sums(_in1, _st1)
+_sums16 = _column_sums(_in16, _st16)
+_Z4 = (0.0, 0.0, 0.0, 0.0)
+_Z16 = (_Z4, _Z4, _Z4, _Z4)
+
+
 @njit_inline
 def _lane1(PuT, PsT, PrT, U, U2, k, xt, vt, r, onep, alpha, i):  # pragma: no cover - compiled
     """Lane i of :func:`solve` alone, the same terms in the same order (the lanes after
     the blocks of 16)."""
-    n = PsT.shape[0] // 2
-    p = U.shape[1]
-    e = 0.0
-    o = 0.0
-    for h in range(p // 2):
-        j = 2 * h
-        e = (e + PuT[j, i] * U[k, j]) + PuT[p + j, i] * U2[k, j]
-        o = (o + PuT[j + 1, i] * U[k, j + 1]) + PuT[p + j + 1, i] * U2[k, j + 1]
-    for j in range(2 * (p // 2), p):
-        e = (e + PuT[j, i] * U[k, j]) + PuT[p + j, i] * U2[k, j]
-    for h in range(n // 2):
-        j = 2 * h
-        e = (e - PsT[j, i] * xt[j]) - PsT[n + j, i] * vt[j]
-        o = (o - PsT[j + 1, i] * xt[j + 1]) - PsT[n + j + 1, i] * vt[j + 1]
-    for j in range(2 * (n // 2), n):
-        e = (e - PsT[j, i] * xt[j]) - PsT[n + j, i] * vt[j]
+    e, o = _sums1(PuT, PsT, U, U2, k, xt, vt, i, 0.0)
     s = (e + o) * onep
     for j in range(PrT.shape[0]):
         s = s - PrT[j, i] * (alpha * r[j])
@@ -283,55 +347,10 @@ def _lane1(PuT, PsT, PrT, U, U2, k, xt, vt, r, onep, alpha, i):  # pragma: no co
 def _block16(PuT, PsT, U, U2, k, xt, vt, i):  # pragma: no cover - compiled
     """Input and state terms of lanes i .. i + 15 (:func:`solve`): even columns into
     e0 .. e3, odd columns into o0 .. o3 (two independent chains of additions, half as
-    long as one), a last odd column into the even sums; returns e + o, four lanes a tuple."""
-    n = PsT.shape[0] // 2
-    p = U.shape[1]
-    z = (0.0, 0.0, 0.0, 0.0)
-    e0, e1, e2, e3 = z, z, z, z
-    o0, o1, o2, o3 = z, z, z, z
-    for h in range(p // 2):
-        j = 2 * h
-        u = U[k, j]
-        w = U2[k, j]
-        e0 = _addpair4(e0, PuT, p, j, i, u, w)
-        e1 = _addpair4(e1, PuT, p, j, i + 4, u, w)
-        e2 = _addpair4(e2, PuT, p, j, i + 8, u, w)
-        e3 = _addpair4(e3, PuT, p, j, i + 12, u, w)
-        u = U[k, j + 1]
-        w = U2[k, j + 1]
-        o0 = _addpair4(o0, PuT, p, j + 1, i, u, w)
-        o1 = _addpair4(o1, PuT, p, j + 1, i + 4, u, w)
-        o2 = _addpair4(o2, PuT, p, j + 1, i + 8, u, w)
-        o3 = _addpair4(o3, PuT, p, j + 1, i + 12, u, w)
-    for j in range(2 * (p // 2), p):
-        u = U[k, j]
-        w = U2[k, j]
-        e0 = _addpair4(e0, PuT, p, j, i, u, w)
-        e1 = _addpair4(e1, PuT, p, j, i + 4, u, w)
-        e2 = _addpair4(e2, PuT, p, j, i + 8, u, w)
-        e3 = _addpair4(e3, PuT, p, j, i + 12, u, w)
-    for h in range(n // 2):
-        j = 2 * h
-        x = xt[j]
-        v = vt[j]
-        e0 = _subpair4(e0, PsT, n, j, i, x, v)
-        e1 = _subpair4(e1, PsT, n, j, i + 4, x, v)
-        e2 = _subpair4(e2, PsT, n, j, i + 8, x, v)
-        e3 = _subpair4(e3, PsT, n, j, i + 12, x, v)
-        x = xt[j + 1]
-        v = vt[j + 1]
-        o0 = _subpair4(o0, PsT, n, j + 1, i, x, v)
-        o1 = _subpair4(o1, PsT, n, j + 1, i + 4, x, v)
-        o2 = _subpair4(o2, PsT, n, j + 1, i + 8, x, v)
-        o3 = _subpair4(o3, PsT, n, j + 1, i + 12, x, v)
-    for j in range(2 * (n // 2), n):
-        x = xt[j]
-        v = vt[j]
-        e0 = _subpair4(e0, PsT, n, j, i, x, v)
-        e1 = _subpair4(e1, PsT, n, j, i + 4, x, v)
-        e2 = _subpair4(e2, PsT, n, j, i + 8, x, v)
-        e3 = _subpair4(e3, PsT, n, j, i + 12, x, v)
-    return _add4(e0, o0), _add4(e1, o1), _add4(e2, o2), _add4(e3, o3)
+    long as one), a last odd column into the even sums (:func:`_column_sums`); returns
+    e + o, four lanes a tuple."""
+    e, o = _sums16(PuT, PsT, U, U2, k, xt, vt, i, _Z16)
+    return _add4(e[0], o[0]), _add4(e[1], o[1]), _add4(e[2], o[2]), _add4(e[3], o[3])
 
 
 @njit_inline
@@ -442,74 +461,57 @@ def _hht_lanes(PrT, r, onep, alpha, i, s):  # pragma: no cover - compiled
 
 
 @njit_inline
+def _in_rows4(e, P, p, u, w, j, i):  # pragma: no cover - compiled
+    """Input column pair j of rows i .. i + 3, every lane, onto the four sums e."""
+    return (
+        _addin_lanes(e[0], P, p, j, i, u, w),
+        _addin_lanes(e[1], P, p, j, i + 1, u, w),
+        _addin_lanes(e[2], P, p, j, i + 2, u, w),
+        _addin_lanes(e[3], P, p, j, i + 3, u, w),
+    )
+
+
+@njit_inline
+def _st_rows4(e, P, n, xt, vt, j, i):  # pragma: no cover - compiled
+    """State column pair j of rows i .. i + 3, every lane, off the four sums e (each
+    x~_j, v~_j loaded once for the four rows)."""
+    return (
+        _substate_lanes(e[0], P, n, j, i, xt, vt),
+        _substate_lanes(e[1], P, n, j, i + 1, xt, vt),
+        _substate_lanes(e[2], P, n, j, i + 2, xt, vt),
+        _substate_lanes(e[3], P, n, j, i + 3, xt, vt),
+    )
+
+
+@njit_inline
+def _in_row1(e, P, p, u, w, j, i):  # pragma: no cover - compiled
+    return (_addin_lanes(e[0], P, p, j, i, u, w),)
+
+
+@njit_inline
+def _st_row1(e, P, n, xt, vt, j, i):  # pragma: no cover - compiled
+    return (_substate_lanes(e[0], P, n, j, i, xt, vt),)
+
+
+_sums_rows4 = _column_sums(_in_rows4, _st_rows4)
+_sums_row1 = _column_sums(_in_row1, _st_row1)
+_Z1 = (_Z4,)
+
+
+@njit_inline
 def _rows4(PuT, PsT, U, U2, k, xt, vt, i):  # pragma: no cover - compiled
     """Input and state terms of rows i .. i + 3, every lane, in the order and the two
-    (even, odd) sums of :func:`solve`; one pass over the state serves the four rows (each
-    x~_j, v~_j loaded once per pass)."""
-    p = U.shape[1]
-    n = PsT.shape[0] // 2
-    z = (0.0, 0.0, 0.0, 0.0)
-    e0, e1, e2, e3 = z, z, z, z
-    o0, o1, o2, o3 = z, z, z, z
-    for h in range(p // 2):
-        j = 2 * h
-        u = U[k, j]
-        w = U2[k, j]
-        e0 = _addin_lanes(e0, PuT, p, j, i, u, w)
-        e1 = _addin_lanes(e1, PuT, p, j, i + 1, u, w)
-        e2 = _addin_lanes(e2, PuT, p, j, i + 2, u, w)
-        e3 = _addin_lanes(e3, PuT, p, j, i + 3, u, w)
-        u = U[k, j + 1]
-        w = U2[k, j + 1]
-        o0 = _addin_lanes(o0, PuT, p, j + 1, i, u, w)
-        o1 = _addin_lanes(o1, PuT, p, j + 1, i + 1, u, w)
-        o2 = _addin_lanes(o2, PuT, p, j + 1, i + 2, u, w)
-        o3 = _addin_lanes(o3, PuT, p, j + 1, i + 3, u, w)
-    for j in range(2 * (p // 2), p):
-        u = U[k, j]
-        w = U2[k, j]
-        e0 = _addin_lanes(e0, PuT, p, j, i, u, w)
-        e1 = _addin_lanes(e1, PuT, p, j, i + 1, u, w)
-        e2 = _addin_lanes(e2, PuT, p, j, i + 2, u, w)
-        e3 = _addin_lanes(e3, PuT, p, j, i + 3, u, w)
-    for h in range(n // 2):
-        j = 2 * h
-        e0 = _substate_lanes(e0, PsT, n, j, i, xt, vt)
-        e1 = _substate_lanes(e1, PsT, n, j, i + 1, xt, vt)
-        e2 = _substate_lanes(e2, PsT, n, j, i + 2, xt, vt)
-        e3 = _substate_lanes(e3, PsT, n, j, i + 3, xt, vt)
-        o0 = _substate_lanes(o0, PsT, n, j + 1, i, xt, vt)
-        o1 = _substate_lanes(o1, PsT, n, j + 1, i + 1, xt, vt)
-        o2 = _substate_lanes(o2, PsT, n, j + 1, i + 2, xt, vt)
-        o3 = _substate_lanes(o3, PsT, n, j + 1, i + 3, xt, vt)
-    for j in range(2 * (n // 2), n):
-        e0 = _substate_lanes(e0, PsT, n, j, i, xt, vt)
-        e1 = _substate_lanes(e1, PsT, n, j, i + 1, xt, vt)
-        e2 = _substate_lanes(e2, PsT, n, j, i + 2, xt, vt)
-        e3 = _substate_lanes(e3, PsT, n, j, i + 3, xt, vt)
-    return _add4(e0, o0), _add4(e1, o1), _add4(e2, o2), _add4(e3, o3)
+    (even, odd) sums of :func:`solve` (:func:`_column_sums`); one pass over the state
+    serves the four rows (each x~_j, v~_j loaded once per pass)."""
+    e, o = _sums_rows4(PuT, PsT, U, U2, k, xt, vt, i, _Z16)
+    return _add4(e[0], o[0]), _add4(e[1], o[1]), _add4(e[2], o[2]), _add4(e[3], o[3])
 
 
 @njit_inline
 def _row1(PuT, PsT, U, U2, k, xt, vt, i):  # pragma: no cover - compiled
     """Input and state terms of row i alone, every lane (the rows after the fours)."""
-    p = U.shape[1]
-    n = PsT.shape[0] // 2
-    e = (0.0, 0.0, 0.0, 0.0)
-    o = e
-    for h in range(p // 2):
-        j = 2 * h
-        e = _addin_lanes(e, PuT, p, j, i, U[k, j], U2[k, j])
-        o = _addin_lanes(o, PuT, p, j + 1, i, U[k, j + 1], U2[k, j + 1])
-    for j in range(2 * (p // 2), p):
-        e = _addin_lanes(e, PuT, p, j, i, U[k, j], U2[k, j])
-    for h in range(n // 2):
-        j = 2 * h
-        e = _substate_lanes(e, PsT, n, j, i, xt, vt)
-        o = _substate_lanes(o, PsT, n, j + 1, i, xt, vt)
-    for j in range(2 * (n // 2), n):
-        e = _substate_lanes(e, PsT, n, j, i, xt, vt)
-    return _add4(e, o)
+    e, o = _sums_row1(PuT, PsT, U, U2, k, xt, vt, i, _Z1)
+    return _add4(e[0], o[0])
 
 
 @njit_inline
