@@ -100,6 +100,26 @@ memory (``an[t] -= ...``: three loads and a store per multiply-add); (3) the ben
 the state terms alone, repeated with x~, v~ fixed, which is a throughput measurement. A real
 step is a chain (predictor -> solve -> corrector -> next predictor) that one configuration's
 16 body lanes cannot overlap; four independent configurations in the lanes can.
+
+One schedule, four layouts
+--------------------------
+The order of the sums is written once, :func:`_column_sums`: a function that returns the
+inlined schedule (inputs, then state; even columns into e, odd into o, a last odd column
+into e) over two column helpers, one per layout: 16 body lanes of one configuration
+(``_in16``/``_st16``: x~_j broadcast to four register tuples of four lanes), one body
+lane (``_in1``/``_st1``, the remainder lanes), four rows of LANES configurations
+(``_in_rows4``/``_st_rows4``: x~_j a vector of the configurations, loaded once for the
+four rows) and one row (``_in_row1``/``_st_row1``). The helpers are closed over (numba
+dispatchers, constants of the compiled schedule), so the compiled loops are those of the
+schedule written out: the configuration-lane kernel's assembly is instruction for
+instruction that of the written-out ``_rows4`` before, and every layout stays bit for bit
+the others' (tests/analysis/test_batch_time.py). Changing the order of the sums is one
+edit here, for every layout at once.
+
+Index arithmetic. The second map row of a column pair, ``n + j`` (``p + j`` for the
+inputs), is formed in unsigned integers: numba's negative-index wraparound (a shift, a
+mask and an add per index, and registers for them, in the innermost loop) applies to
+signed indices only, and LLVM cannot prove a sum with the run-time n non-negative.
 """
 
 from __future__ import annotations
