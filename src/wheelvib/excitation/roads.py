@@ -156,7 +156,9 @@ def track_coherence(
     pos = z > 0
     zp = z[pos]
     out[pos] = 2.0 * (zp / 2.0) ** nu * scipy.special.kv(nu, zp) / scipy.special.gamma(nu)
-    return np.clip(np.nan_to_num(out, nan=0.0), 0.0, 1.0)
+    # nan_to_num(nan=0) then clip to [0, 1], in place (+-inf clip to 1 and 0 either way)
+    out[np.isnan(out)] = 0.0
+    return np.clip(out, 0.0, 1.0, out=out)
 
 
 def _check_band(band, dx_m: float) -> tuple[float, float]:
@@ -290,6 +292,61 @@ class RandomProfile:
         }
 
 
+def sample_many(requests) -> list[tuple[np.ndarray, np.ndarray]]:
+    """:meth:`RandomProfile.sample` of several ``(profile, shift_m, track)`` requests (the
+    profiles of one period and grid: a road's tracks and footprint radii), bit for bit.
+
+    The spectra are written into one array and transformed by one batched ``irfft``:
+    pocketfft transforms rows in SIMD lanes with the operations of one row at a time (the
+    same numbers, tested), and one large buffer in place of two fresh arrays per
+    transform is most of the saving where first touching memory is dear (a random road's
+    inputs: 0.22 -> 0.13 us/step on the 2-core VM, docs/performance.md)."""
+    requests = list(requests)
+    if not requests:
+        return []
+    N = requests[0][0].n_points
+    if any(p.n_points != N for p, _, _ in requests):
+        return [p.sample(shift, track) for p, shift, track in requests]
+    nb = N // 2 + 1
+    per = max(1, SAMPLE_MANY_BYTES // (2 * nb * 16))  # requests a batch (its spectra)
+    if per < len(requests):
+        return [got for i in range(0, len(requests), per)
+                for got in sample_many(requests[i : i + per])]  # fmt: skip
+    # Without a shift, the lines above the band are +0 in sample() (zeros times N / 2 and
+    # times j 2 pi n): irfft pads a shorter input with +0, so only the lines up to the
+    # band's end are written. A shift keeps every line (0 exp(j phi) may be -0).
+    top = max(p.k_first + p.band_spectra.shape[1] for p, _, _ in requests)
+    width = nb if any(shift != 0.0 for _, shift, _ in requests) else min(nb, top)
+    X = np.empty((2 * len(requests), width), dtype=complex)
+    full: dict[int, np.ndarray] = {}
+    tw = (2j * np.pi * requests[0][0].n_cycles_per_m)[:width]
+    for r, (p, shift_m, track) in enumerate(requests):
+        if id(p) not in full:
+            full[id(p)] = _spectra_to(p, width)
+        c = full[id(p)][track]
+        if shift_m != 0.0:
+            c = c * np.exp(2j * np.pi * p.n_cycles_per_m * shift_m)
+        np.multiply(c, N / 2.0, out=X[2 * r])
+        np.multiply(X[2 * r], tw, out=X[2 * r + 1])
+    hd = scipy.fft.irfft(X, n=N, axis=-1, overwrite_x=True)
+    return [(hd[2 * r], hd[2 * r + 1]) for r in range(len(requests))]
+
+
+def _spectra_to(p: RandomProfile, width: int) -> np.ndarray:
+    """``p.spectra[:, :width]`` (the lines below ``width``), built without the others."""
+    full = np.zeros((2, width), dtype=complex)
+    k0 = p.k_first
+    k1 = min(width, k0 + p.band_spectra.shape[1])
+    full[:, k0:k1] = p.band_spectra[:, : k1 - k0]
+    return full
+
+
+#: Largest spectra array of one batch of :func:`sample_many` [bytes] (32 MB: the four
+#: requests of a chunked ride's whole period of 2^19 points; longer in-memory periods are
+#: transformed a request at a time, as :meth:`RandomProfile.sample` does).
+SAMPLE_MANY_BYTES = 1 << 25
+
+
 def _cis(theta: np.ndarray) -> np.ndarray:
     """exp(j theta) filled into one complex array (fewer temporaries than np.exp(1j theta))."""
     out = np.empty(theta.shape, dtype=complex)
@@ -413,6 +470,15 @@ def _draw_band(rng: np.random.Generator, n_total: int, k0: int, k1: int, high: f
     A Generator's stream does not depend on how the draws are split into calls, so this
     equals slicing the single big draw (tested) without holding it.
     """
+    bg = rng.bit_generator
+    if type(bg) is np.random.PCG64:
+        # PCG64 gives a double from one 64-bit output: the draws outside the band are
+        # skipped by advancing the stream past them (the same numbers, fewer draws)
+        bg.advance(k0)
+        kept = [rng.uniform(0.0, high, size=min(_DRAW_BLOCK, k1 - b0)) for b0 in
+                range(k0, k1, _DRAW_BLOCK)]  # fmt: skip
+        bg.advance(n_total - k1)
+        return np.concatenate(kept) if kept else np.zeros(0)
     kept = []
     for b0 in range(0, n_total, _DRAW_BLOCK):
         b1 = min(n_total, b0 + _DRAW_BLOCK)
