@@ -89,13 +89,15 @@ def _step_loops():
     def lanes(PuT, PsT, PrT, c, U, U2, x, v, a, r):  # pragma: no cover - benchmark
         n, nq = x.shape
         xf, vf, af, rf = x.reshape(n * nq), v.reshape(n * nq), a.reshape(n * nq), r.reshape(n * nq)
+        PuTf = PuT.reshape(PuT.size)
+        PsTf = PsT.reshape(PsT.size)
         xt = np.zeros((n, nq))
         vt = np.zeros((n, nq))
         an = np.zeros((n, nq))
         xtf, vtf, anf = xt.reshape(n * nq), vt.reshape(n * nq), an.reshape(n * nq)
         for k in range(1, U.shape[0]):
             predict(c, xf, vf, af, xtf, vtf, anf)
-            solve_lanes(PuT, PsT, PrT, c, U, U2, k, xt, vt, r, an)
+            solve_lanes(PuTf, PsTf, PrT, c, U, U2, k, xt, vt, r, an)
             correct(c, xf, vf, xtf, vtf, anf)
             finish(c, af, rf, anf)
 

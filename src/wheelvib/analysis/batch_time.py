@@ -160,6 +160,8 @@ def _lanes_core(
     af = a.reshape(nl)
     rf = r.reshape(nl)
     out = rf if hht else af
+    PuTf = PuT.reshape(PuT.size)  # the flat maps of step.solve_lanes
+    PsTf = PsT.reshape(PsT.size)
     xt = np.zeros((n, LANES))
     vt = np.zeros((n, LANES))
     an = np.zeros((n, LANES))
@@ -196,7 +198,7 @@ def _lanes_core(
     for k in range(U.shape[0]):
         if k > 0 or start == 0:
             predict(c, xf, vf, af, xtf, vtf, anf)
-            solve_lanes(PuT, PsT, PrT, c, U, U2, k, xt, vt, r, an)
+            solve_lanes(PuTf, PsTf, PrT, c, U, U2, k, xt, vt, r, an)
             correct(c, xf, vf, xtf, vtf, anf)
             finish(c, af, rf, anf)
         if k >= stat_from:

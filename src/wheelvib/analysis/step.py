@@ -287,17 +287,16 @@ def _column_sums(inputs, state):
     code is that of the schedule written out for each layout."""
 
     @njit_inline
-    def sums(PuT, PsT, U, U2, k, xt, vt, i, zero):  # pragma: no cover - compiled
-        n = PsT.shape[0] // 2
+    def sums(PuT, PsT, U, U2, k, xt, vt, i, zero, n):  # pragma: no cover - compiled
         p = U.shape[1]
         e = zero
         o = zero
         for h in range(p // 2):
             j = 2 * h
-            e = inputs(e, PuT, p, U[k, j], U2[k, j], j, i)
-            o = inputs(o, PuT, p, U[k, j + 1], U2[k, j + 1], j + 1, i)
+            e = inputs(e, PuT, p, n, U[k, j], U2[k, j], j, i)
+            o = inputs(o, PuT, p, n, U[k, j + 1], U2[k, j + 1], j + 1, i)
         for j in range(2 * (p // 2), p):
-            e = inputs(e, PuT, p, U[k, j], U2[k, j], j, i)
+            e = inputs(e, PuT, p, n, U[k, j], U2[k, j], j, i)
         for h in range(n // 2):
             j = 2 * h
             e = state(e, PsT, n, xt, vt, j, i)
@@ -310,7 +309,7 @@ def _column_sums(inputs, state):
 
 
 @njit_inline
-def _in1(e, P, p, u, w, j, i):  # pragma: no cover - compiled
+def _in1(e, P, p, n, u, w, j, i):  # pragma: no cover - compiled
     """Input column pair j of body lane i onto the sum e (:func:`_addpair4`, one lane)."""
     return (e + P[j, i] * u) + P[np.uint64(p) + np.uint64(j), i] * w
 
@@ -322,7 +321,7 @@ def _st1(e, P, n, xt, vt, j, i):  # pragma: no cover - compiled
 
 
 @njit_inline
-def _in16(e, P, p, u, w, j, i):  # pragma: no cover - compiled
+def _in16(e, P, p, n, u, w, j, i):  # pragma: no cover - compiled
     """Input column pair j of body lanes i .. i + 15 onto the four sums e."""
     return (
         _addpair4(e[0], P, p, j, i, u, w),
@@ -356,7 +355,7 @@ _Z16 = (_Z4, _Z4, _Z4, _Z4)
 def _lane1(PuT, PsT, PrT, U, U2, k, xt, vt, r, onep, alpha, i):  # pragma: no cover - compiled
     """Lane i of :func:`solve` alone, the same terms in the same order (the lanes after
     the blocks of 16)."""
-    e, o = _sums1(PuT, PsT, U, U2, k, xt, vt, i, 0.0)
+    e, o = _sums1(PuT, PsT, U, U2, k, xt, vt, i, 0.0, PsT.shape[0] // 2)
     s = (e + o) * onep
     for j in range(PrT.shape[0]):
         s = s - PrT[j, i] * (alpha * r[j])
@@ -369,7 +368,7 @@ def _block16(PuT, PsT, U, U2, k, xt, vt, i):  # pragma: no cover - compiled
     e0 .. e3, odd columns into o0 .. o3 (two independent chains of additions, half as
     long as one), a last odd column into the even sums (:func:`_column_sums`); returns
     e + o, four lanes a tuple."""
-    e, o = _sums16(PuT, PsT, U, U2, k, xt, vt, i, _Z16)
+    e, o = _sums16(PuT, PsT, U, U2, k, xt, vt, i, _Z16, PsT.shape[0] // 2)
     return _add4(e[0], o[0]), _add4(e[1], o[1]), _add4(e[2], o[2]), _add4(e[3], o[3])
 
 
@@ -434,27 +433,41 @@ def finish(c, a, r, an):  # pragma: no cover - compiled
 LANES = 4
 
 
+#: Lane offsets of the flat configuration-lane maps (unsigned: no wraparound arithmetic).
+_Q1 = np.uint64(1)
+_Q2 = np.uint64(2)
+_Q3 = np.uint64(3)
+_QL = np.uint64(LANES)
+
+
 @njit_inline
 def _substate_lanes(s, P, n, j, i, xt, vt):  # pragma: no cover - compiled
-    """State column pair j of row i, every lane, off the sums s (:func:`_subpair4`)."""
-    nj = np.uint64(n) + np.uint64(j)
+    """State column pair j of row i, every lane, off the sums s (:func:`_subpair4`); P
+    the flat map (:func:`solve_lanes`): entry (column, row, lane) at (column n + row)
+    LANES + lane, so the rows of a pass are constant displacements from one address."""
+    un = np.uint64(n)
+    bx = (np.uint64(j) * un + np.uint64(i)) * _QL
+    bv = ((un + np.uint64(j)) * un + np.uint64(i)) * _QL
     return (
-        (s[0] - P[j, i, 0] * xt[j, 0]) - P[nj, i, 0] * vt[j, 0],
-        (s[1] - P[j, i, 1] * xt[j, 1]) - P[nj, i, 1] * vt[j, 1],
-        (s[2] - P[j, i, 2] * xt[j, 2]) - P[nj, i, 2] * vt[j, 2],
-        (s[3] - P[j, i, 3] * xt[j, 3]) - P[nj, i, 3] * vt[j, 3],
+        (s[0] - P[bx] * xt[j, 0]) - P[bv] * vt[j, 0],
+        (s[1] - P[bx + _Q1] * xt[j, 1]) - P[bv + _Q1] * vt[j, 1],
+        (s[2] - P[bx + _Q2] * xt[j, 2]) - P[bv + _Q2] * vt[j, 2],
+        (s[3] - P[bx + _Q3] * xt[j, 3]) - P[bv + _Q3] * vt[j, 3],
     )
 
 
 @njit_inline
-def _addin_lanes(s, P, p, j, i, uj, wj):  # pragma: no cover - compiled
-    """Input column pair j of row i, every lane, onto the sums s (:func:`_addpair4`)."""
-    pj = np.uint64(p) + np.uint64(j)
+def _addin_lanes(s, P, p, n, j, i, uj, wj):  # pragma: no cover - compiled
+    """Input column pair j of row i, every lane, onto the sums s (:func:`_addpair4`; the
+    flat map of :func:`_substate_lanes`)."""
+    un = np.uint64(n)
+    bx = (np.uint64(j) * un + np.uint64(i)) * _QL
+    bv = ((np.uint64(p) + np.uint64(j)) * un + np.uint64(i)) * _QL
     return (
-        (s[0] + P[j, i, 0] * uj) + P[pj, i, 0] * wj,
-        (s[1] + P[j, i, 1] * uj) + P[pj, i, 1] * wj,
-        (s[2] + P[j, i, 2] * uj) + P[pj, i, 2] * wj,
-        (s[3] + P[j, i, 3] * uj) + P[pj, i, 3] * wj,
+        (s[0] + P[bx] * uj) + P[bv] * wj,
+        (s[1] + P[bx + _Q1] * uj) + P[bv + _Q1] * wj,
+        (s[2] + P[bx + _Q2] * uj) + P[bv + _Q2] * wj,
+        (s[3] + P[bx + _Q3] * uj) + P[bv + _Q3] * wj,
     )
 
 
@@ -481,13 +494,13 @@ def _hht_lanes(PrT, r, onep, alpha, i, s):  # pragma: no cover - compiled
 
 
 @njit_inline
-def _in_rows4(e, P, p, u, w, j, i):  # pragma: no cover - compiled
+def _in_rows4(e, P, p, n, u, w, j, i):  # pragma: no cover - compiled
     """Input column pair j of rows i .. i + 3, every lane, onto the four sums e."""
     return (
-        _addin_lanes(e[0], P, p, j, i, u, w),
-        _addin_lanes(e[1], P, p, j, i + 1, u, w),
-        _addin_lanes(e[2], P, p, j, i + 2, u, w),
-        _addin_lanes(e[3], P, p, j, i + 3, u, w),
+        _addin_lanes(e[0], P, p, n, j, i, u, w),
+        _addin_lanes(e[1], P, p, n, j, i + 1, u, w),
+        _addin_lanes(e[2], P, p, n, j, i + 2, u, w),
+        _addin_lanes(e[3], P, p, n, j, i + 3, u, w),
     )
 
 
@@ -504,8 +517,8 @@ def _st_rows4(e, P, n, xt, vt, j, i):  # pragma: no cover - compiled
 
 
 @njit_inline
-def _in_row1(e, P, p, u, w, j, i):  # pragma: no cover - compiled
-    return (_addin_lanes(e[0], P, p, j, i, u, w),)
+def _in_row1(e, P, p, n, u, w, j, i):  # pragma: no cover - compiled
+    return (_addin_lanes(e[0], P, p, n, j, i, u, w),)
 
 
 @njit_inline
@@ -523,23 +536,25 @@ def _rows4(PuT, PsT, U, U2, k, xt, vt, i):  # pragma: no cover - compiled
     """Input and state terms of rows i .. i + 3, every lane, in the order and the two
     (even, odd) sums of :func:`solve` (:func:`_column_sums`); one pass over the state
     serves the four rows (each x~_j, v~_j loaded once per pass)."""
-    e, o = _sums_rows4(PuT, PsT, U, U2, k, xt, vt, i, _Z16)
+    e, o = _sums_rows4(PuT, PsT, U, U2, k, xt, vt, i, _Z16, xt.shape[0])
     return _add4(e[0], o[0]), _add4(e[1], o[1]), _add4(e[2], o[2]), _add4(e[3], o[3])
 
 
 @njit_inline
 def _row1(PuT, PsT, U, U2, k, xt, vt, i):  # pragma: no cover - compiled
     """Input and state terms of row i alone, every lane (the rows after the fours)."""
-    e, o = _sums_row1(PuT, PsT, U, U2, k, xt, vt, i, _Z1)
+    e, o = _sums_row1(PuT, PsT, U, U2, k, xt, vt, i, _Z1, xt.shape[0])
     return _add4(e[0], o[0])
 
 
 @njit_inline
 def solve_lanes(PuT, PsT, PrT, c, U, U2, k, xt, vt, r, an):  # pragma: no cover - compiled
     """:func:`solve` of LANES configurations: maps ``PuT`` (2 p, n, LANES), ``PsT``
-    (2 n, n, LANES) = [P_x^T; P_v^T], ``PrT`` (n or 0, n, LANES) (HHT or plain Newmark),
-    each configuration's map in its lane; state arrays (n, LANES); base inputs U, U2
-    (N, p) shared by the lanes.
+    (2 n, n, LANES) = [P_x^T; P_v^T], both passed flat (C order, ``PuT.reshape(-1)``:
+    reshaped once by the caller, outside its time loop; the row offsets of a pass are
+    then constants, not run-time strides held in registers), ``PrT`` (n or 0, n, LANES)
+    (HHT or plain Newmark), each configuration's map in its lane; state arrays
+    (n, LANES); base inputs U, U2 (N, p) shared by the lanes.
 
     Every lane adds the terms in the order and groups of :func:`solve` (so each lane is
     bit for bit the single-configuration step), the accumulators held in registers for
