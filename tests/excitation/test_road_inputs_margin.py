@@ -26,10 +26,16 @@ def model():
 
 @pytest.mark.parametrize(
     ("f_hz", "phases_deg", "duration_s"),
-    [(2.0, None, 60.0), (37.0, [0.0, 90.0, -33.3, 180.0], 20.0), (499.0, None, 5.0)],
+    [
+        (2.0, None, 60.0),
+        (37.0, [0.0, 90.0, -33.3, 180.0], 20.0),
+        (499.0, None, 5.0),
+        # large phases: w t + phi near zero while w t and phi are not (review of 9ecd17d)
+        (2.0, [-3600.0, -1800.0, 1080.0, -36000.0], 60.0),
+    ],
 )
 def test_sine_angle_addition_within_its_bound(model, f_hz, phases_deg, duration_s):
-    """|y - A sin(w t + phi)| <= A eps (4 |w t + phi| + 16), against the sample-by-sample
+    """|y - A sin(w t + phi)| <= A eps (4 (|w t| + |phi|) + 16), against the sample-by-sample
     formula (main's) and an extended-precision evaluation of the same argument; the
     velocity likewise with A w."""
     dt = 1e-3
@@ -38,7 +44,7 @@ def test_sine_angle_addition_within_its_bound(model, f_hz, phases_deg, duration_
     ph = np.deg2rad(np.asarray(model.input_phases_deg if phases_deg is None else phases_deg))
     w = 2 * np.pi * f_hz
     arg = w * x.time_s[:, None] + ph[None, :]
-    bound = a * EPS * (4 * np.abs(arg) + 16)
+    bound = a * EPS * (4 * (np.abs(w * x.time_s)[:, None] + np.abs(ph)[None, :]) + 16)
     assert np.all(np.abs(x.displacement_m - a * np.sin(arg)) <= bound)
     assert np.all(np.abs(x.velocity_m_s - a * w * np.cos(arg)) <= w * bound)
     # extended precision (x87 long double where numpy has it; float64 rounding otherwise)
@@ -184,3 +190,11 @@ def test_draw_band_skips_the_draws_outside_the_band(monkeypatch, n_total, k0, k1
     ref = b.uniform(0.0, 2.0 * np.pi, size=n_total)[k0:k1]
     np.testing.assert_array_equal(got, ref)
     np.testing.assert_array_equal(a.uniform(0.0, 1.0, 5), b.uniform(0.0, 1.0, 5))
+
+
+@pytest.mark.parametrize("dt", [float("nan"), 0.0, -1e-3, float("inf")])
+def test_generated_inputs_checks_its_time_step(dt):
+    """The generators' shortcut skips the uniform-time check, not the time step's."""
+    z = np.zeros((3, 1))
+    with pytest.raises(wv.errors.ParameterError, match="dt_s"):
+        generated_inputs(np.arange(3) * 1e-3, z, z, ("w",), "", dt)

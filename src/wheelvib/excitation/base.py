@@ -176,8 +176,12 @@ def generated_inputs(
     """A :class:`WheelInputs` of a generator whose time base is ``dt_s * np.arange(k0, k1)``
     by construction (the chunked road generators): the shapes and finiteness are checked as
     by the constructor, the uniform-time check (which such a record passes at any length,
-    :func:`check_uniform_time`) is skipped: it cost a third of a sine chunk's time."""
+    :func:`check_uniform_time`) is skipped: it cost a third of a sine chunk's time. Only
+    for such generators: a hand-made time base goes through :class:`WheelInputs`, which
+    checks it. ``dt_s`` is checked (finite, > 0)."""
     t, d, v = time_s, displacement_m, velocity_m_s
+    if not (math.isfinite(dt_s) and dt_s > 0):
+        raise ParameterError(f"time step dt_s must be a finite number > 0 s, got {dt_s!r}")
     if t.ndim != 1 or t.size < 2 or d.shape != (t.size, len(input_names)) or v.shape != d.shape:
         return WheelInputs(t, d, v, input_names, description, dt_s=dt_s)  # its message
     if not (np.isfinite(d).all() and np.isfinite(v).all()):

@@ -114,8 +114,22 @@ def sine_inputs(
 SINE_ANCHOR_SAMPLES = 256
 
 
+def sine_table(w: float, dt_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """(cos psi_j, sin psi_j), psi_j = w (j dt) for j < :data:`SINE_ANCHOR_SAMPLES`: the
+    table of :func:`_sine_values` (``w`` rad/s, ``dt_s`` s)."""
+    psi = w * (dt_s * np.arange(SINE_ANCHOR_SAMPLES))
+    return np.cos(psi), np.sin(psi)
+
+
 def _sine_values(
-    w: float, dt_s: float, a: np.ndarray, ph: np.ndarray, k0: int, k1: int, arena=None
+    w: float,
+    dt_s: float,
+    a: np.ndarray,
+    ph: np.ndarray,
+    k0: int,
+    k1: int,
+    arena=None,
+    table: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """y0_p = A_p sin(w t_k + phi_p) and y0'_p = A_p w cos(w t_k + phi_p) for samples
     k0 <= k < k1 (t_k = k dt), shape (k1 - k0, m), C order.
@@ -135,14 +149,17 @@ def _sine_values(
     w k dt + phi_p by the rounding of theta_b and psi_j, about eps |w t_k + phi_p|, i.e.
     the rounding the sample-by-sample argument fl(w fl(k dt)) + phi_p has itself. The
     bound tested (``tests/excitation/test_road_inputs_margin.py``), against both that formula and
-    an extended-precision reference: |difference| <= A_p eps (4 |w t_k + phi_p| + 16)
-    (2e-13 A_p after 2 min at 2 Hz). The blocks are aligned on the global index, so
+    an extended-precision reference: |difference| <= A_p eps (4 (|w t_k| + |phi_p|) + 16)
+    (2e-13 A_p after 2 min at 2 Hz). The two magnitudes are added, not the argument taken
+    whole: the rounding of w t_k and of phi_p does not cancel where a large phase brings
+    w t_k + phi_p near zero (a phase of -3600 deg exceeds the argument's form 2.6x).
+    ``table`` = (cos psi_j, sin psi_j) of an earlier call with the same w and dt (a
+    generator computes it once, :func:`sine_table`). The blocks are aligned on the global index, so
     chunks of any size and the whole record give the same numbers bit for bit.
     """
     K = SINE_ANCHOR_SAMPLES
     b0, b1 = k0 // K, -(-k1 // K)
-    psi = w * (dt_s * np.arange(K))
-    st, ct = np.sin(psi), np.cos(psi)
+    ct, st = sine_table(w, dt_s) if table is None else table
     phases, column = np.unique(ph, return_inverse=True)
     theta = w * (dt_s * (K * np.arange(b0, b1, dtype=np.int64)))[:, None] + phases[None, :]
     sa, ca = np.sin(theta), np.cos(theta)
@@ -196,8 +213,9 @@ def sine_chunks(
         raise ParameterError(f"expected {len(model.inputs)} amplitudes and phases")
     w = 2 * np.pi * frequency_hz
     arena = OutputArena(N * (1 + 2 * a.size) + 64)
+    table = sine_table(w, dt_s)  # once per generator: small chunks do not recompute it
     for k0, k1 in chunk_ranges(N, int(chunk_samples)):
-        d, v = _sine_values(w, dt_s, a, ph, k0, k1, arena)
+        d, v = _sine_values(w, dt_s, a, ph, k0, k1, arena, table)
         yield generated_inputs(
             arena.arange_times(k0, k1, dt_s), d, v, model.input_names,
             f"sine {frequency_hz:g} Hz", dt_s,
