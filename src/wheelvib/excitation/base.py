@@ -137,8 +137,13 @@ class OutputArena:
     touching memory is dear (measured on the 2-core VM: 0.6 ms a MB in 4 kB pages, 0.13 ms
     a MB in 2 MB pages): a buffer of 4 MB or more is backed by huge pages (numpy's
     madvise), so writing the chunks costs a fifth. A buffer lives while any view of it
-    does: a consumer keeping one chunk keeps at most one buffer (8 MB). One arena per
-    generator (no state shared between generators or threads)."""
+    does: a consumer keeping one chunk keeps at most one buffer (8 MB), but one keeping
+    every k-th chunk of a long ride keeps a buffer per kept chunk (measured: 32 kept chunks
+    of 1.1 MB held 250 MB instead of 38 MB). **A consumer that keeps chunks apart from
+    each other should keep copies** (``np.copy`` of the arrays, or
+    :func:`copy.deepcopy` of the :class:`WheelInputs`); consecutive chunks share buffers
+    and cost nothing extra. One arena per generator (no state shared between generators
+    or threads)."""
 
     def __init__(self, total_values: int | None = None) -> None:
         size = ARENA_VALUES if total_values is None else min(ARENA_VALUES, int(total_values))
