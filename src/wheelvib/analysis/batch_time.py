@@ -72,7 +72,6 @@ from wheelvib.analysis.fused import (
     finalize,
     flush_tiny,
     new_metric_state,
-    weigh4_at,
     weighting_sections,
     window_samples,
 )
@@ -169,6 +168,7 @@ def _lanes_core(
     xtf = xt.reshape(nl)
     vtf = vt.reshape(nl)
     anf = an.reshape(nl)
+    wv = np.zeros(nwl)
     z1 = np.empty((nsec, nwl))
     z2 = np.empty((nsec, nwl))
     ringf = ring.reshape((m, nwl))
@@ -215,15 +215,27 @@ def _lanes_core(
                 a_blk2[t] += yi * yi
             ist[I_STAT] += 1
         if nsec > 0:
-            # each weighted body's four configurations as one group of four lanes, in
-            # registers from section to section (fused.weigh4_at: the operations of the
-            # flat loops this replaced, lane by lane)
-            pos = ist[I_POS]
             for w in range(nw):
-                weigh4_at(
-                    out, wb[w] * LANES, sos, z1, z2, ringf, pos,
-                    w_blk2, w_blk4, w_peak, w_win, w * LANES,
-                )  # fmt: skip
+                o = wb[w] * LANES
+                for q in range(LANES):
+                    wv[w * LANES + q] = out[o + q]
+            for s in range(nsec):
+                b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
+                for t in range(nwl):
+                    xc = wv[t]
+                    y = b0 * xc + z1[s, t]
+                    z1[s, t] = b1 * xc - a1 * y + z2[s, t]
+                    z2[s, t] = b2 * xc - a2 * y
+                    wv[t] = y
+            pos = ist[I_POS]
+            for t in range(nwl):
+                y = wv[t]
+                sq = y * y
+                w_blk2[t] += sq
+                w_blk4[t] += sq * sq
+                w_peak[t] = np.maximum(w_peak[t], abs(y))
+                w_win[t] += sq - ringf[pos, t]
+                ringf[pos, t] = sq
             pos += 1
             if pos == m:
                 pos = 0

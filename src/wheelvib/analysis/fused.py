@@ -190,20 +190,9 @@ def _weigh4(out, sos, z1, z2, ring, pos, wb2, wb4, wpk, wwin, i):  # pragma: no 
     """Lanes i .. i + 3 of one sample: the weighting sections (``sos``, states ``z1``,
     ``z2`` (n_sec, npad)) on out[i:i+4], then a_w^2, a_w^4, peak |a_w| and the running
     window sum into ``wb2``, ``wb4``, ``wpk``, ``wwin``, the squares into ring[pos]
-    (``pos`` >= 0): :func:`weigh4_at` with the input at the lanes of the state."""
-    weigh4_at(out, i, sos, z1, z2, ring, pos, wb2, wb4, wpk, wwin, i)
-
-
-@njit_inline
-def weigh4_at(out, o, sos, z1, z2, ring, pos, wb2, wb4, wpk, wwin, i):  # pragma: no cover
-    """The weighting and its reductions (:func:`_weigh4`) of the four inputs
-    out[o:o+4] into the state lanes i .. i + 3 (``o``, ``i``, ``pos`` >= 0; every index
-    unsigned: :func:`_lanes4`). The batch's lanes kernel
-    (:func:`wheelvib.analysis.batch_time._lanes_core`) weighs the four configurations of
-    one body this way, at the body's lanes o = body LANES of the state."""
-    j0, j1, j2, j3 = _lanes4(o)
+    (``pos`` >= 0; every index unsigned: :func:`_lanes4`)."""
     i0, i1, i2, i3 = _lanes4(i)
-    y0, y1, y2, y3 = out[j0], out[j1], out[j2], out[j3]
+    y0, y1, y2, y3 = out[i0], out[i1], out[i2], out[i3]
     for s in range(sos.shape[0]):
         su = np.uint64(s)
         b0, b1, b2, a1, a2 = sos[su, 0], sos[su, 1], sos[su, 2], sos[su, 4], sos[su, 5]
