@@ -175,14 +175,15 @@ def _welch_rows(a, b, k, nper, win, out):  # pragma: no cover - compiled
 
 
 @njit_exact
-def _welch_add(X, scale, total):  # pragma: no cover - compiled
-    """total[c, f] += (Re X^2 + Im X^2) scale[f]: one segment's one-sided density
-    periodogram added to the sum, rounded as numpy's ``p = X.real * X.real; p += X.imag *
-    X.imag; p *= scale`` (IEEE arithmetic, no contraction)."""
+def _welch_add(X, lo, scale, total):  # pragma: no cover - compiled
+    """total[c, f] += (Re X[c, lo + f]^2 + Im X[c, lo + f]^2) scale[f] for the bins
+    lo .. lo + total.shape[1] - 1 (the band the result reports): one segment's one-sided
+    density periodogram added to the sum, rounded as numpy's ``p = X.real * X.real; p +=
+    X.imag * X.imag; p *= scale`` (IEEE arithmetic, no contraction)."""
     for c in range(X.shape[0]):
-        for f in range(X.shape[1]):
-            xr = X[c, f].real
-            xi = X[c, f].imag
+        for f in range(total.shape[1]):
+            xr = X[c, lo + f].real
+            xi = X[c, lo + f].imag
             total[c, f] += (xr * xr + xi * xi) * scale[f]
 
 
@@ -224,6 +225,7 @@ class StreamingWelch:
         self._win: np.ndarray | None = None
         self._scale: np.ndarray | None = None
         self._freq: np.ndarray | None = None
+        self._band = slice(0, 0)  # the bins inside band_hz (a contiguous range)
         self._rows: np.ndarray | None = None  # (channels, nper): the segment being done
 
     def update(self, chunk) -> None:
@@ -258,7 +260,8 @@ class StreamingWelch:
         bit for bit for records of two or more channels (one channel: to about 2e-14, numpy's
         mean of a 1-D segment sums pairwise; tested against :func:`welch_psd` of the whole
         record to 1e-12). The
-        one-sided factor 2 is folded into the scale (a product by 2 is exact)."""
+        one-sided factor 2 is folded into the scale (a product by 2 is exact). Only the
+        bins inside ``band_hz`` (what :meth:`result` reports) are squared and summed."""
         nc = right.shape[1]
         if self._win is None:
             self._win = _signal().get_window("hann", self.nper)
@@ -269,14 +272,22 @@ class StreamingWelch:
             if self.nper % 2 == 0:
                 self._scale[-1] = scale
             self._freq = scipy.fft.rfftfreq(self.nper, self.dt_s)
-            self._sum = np.zeros((nc, nf))
+            # only the band's bins are summed (what result() reports; the frequencies
+            # increase, so they are one range)
+            inside = np.flatnonzero(
+                (self._freq >= self.band_hz[0]) & (self._freq <= self.band_hz[1])
+            )
+            lo, hi = (int(inside[0]), int(inside[-1]) + 1) if inside.size else (0, 0)
+            self._band = slice(lo, hi)
+            self._scale = self._scale[lo:hi].copy()
+            self._sum = np.zeros((nc, hi - lo))
             # rows of nper + 8 values: rows 2^k values apart fall on the same cache sets
             # (the transposing write of _welch_rows was 5x slower at nper = 8192)
             self._rows = np.empty((nc, self.nper + 8))[:, : self.nper]
         if NUMBA_AVAILABLE:
             _welch_rows(left, right, k, self.nper, self._win, self._rows)
             X = scipy.fft.rfft(self._rows, n=self.nper, axis=-1)
-            _welch_add(X, self._scale, self._sum)
+            _welch_add(X, self._band.start, self._scale, self._sum)
         else:
             na = left.shape[0]
             parts = [
@@ -285,7 +296,7 @@ class StreamingWelch:
             ]
             seg = np.concatenate(parts, axis=0)
             y = self._win[:, None] * (seg - np.mean(seg, axis=0))
-            X = scipy.fft.rfft(y, n=self.nper, axis=0)
+            X = scipy.fft.rfft(y, n=self.nper, axis=0)[self._band]
             p = X.real * X.real
             p += X.imag * X.imag
             p *= self._scale[:, None]
@@ -297,7 +308,5 @@ class StreamingWelch:
             raise InputDataError(
                 f"a PSD needs {self.nper} samples; {self._seen} of {self.n_total} were given"
             )
-        f, p = self._freq, self._sum / self._count
-        sel = (f >= self.band_hz[0]) & (f <= self.band_hz[1])
-        p = p[:, sel].T
-        return f[sel], (p[:, 0].copy() if self._ndim == 1 else np.ascontiguousarray(p))
+        f, p = self._freq[self._band], (self._sum / self._count).T
+        return f, (p[:, 0].copy() if self._ndim == 1 else np.ascontiguousarray(p))
