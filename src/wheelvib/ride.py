@@ -63,7 +63,9 @@ from wheelvib.analysis.stationary import stationary_response
 from wheelvib.analysis.streaming import (
     ComfortConsumer,
     PeakRmsConsumer,
+    Prefetch,
     WelchConsumer,
+    resolve_overlap,
     simulate_stream,
 )
 from wheelvib.analysis.timestep import RideTimeStep, ride_time_base
@@ -347,6 +349,9 @@ class RideOptions:
     events_per_day: float | None = None
     bodies: tuple[str, ...] | None = None
     spectra: bool = False
+    #: streamed route: the road's next chunk and the spectra beside the kernel, in threads
+    #: (None: :func:`wheelvib.analysis.streaming.default_overlap`)
+    overlap: bool | None = None
     #: the requested duration and time step (the plan holds the resolved ones)
     duration_s: float | None = None
     dt_s: float | None = None
@@ -886,6 +891,7 @@ def ride(
     events_per_day: float | None = None,
     bodies: Sequence[str] | None = None,
     spectra: bool = False,
+    overlap: bool | None = None,
     method: str | None = None,
     integrator: str | None = None,
     body_weight_kg: float | None = None,
@@ -964,6 +970,14 @@ def ride(
         adds about half a summary ride's cost per step (docs/performance.md, "Where a
         contact ride's and a spectra ride's extra time went"). The in-memory route always
         has its spectra.
+    overlap : bool, optional
+        Streamed time route (``summary_only``) of more than one chunk: build the road's next
+        chunk in a thread (:class:`wheelvib.analysis.streaming.Prefetch`) and transform the
+        spectra of a chunk in another (:class:`~wheelvib.analysis.streaming.Background`)
+        while the kernel advances, so the stages share two cores: the same numbers bit for
+        bit, less wall time (not less CPU time). None (default): on with two or more CPUs,
+        off inside worker processes and when ``WHEELVIB_OVERLAP=0``
+        (:func:`wheelvib.analysis.streaming.default_overlap`); docs/rides.md.
     method, integrator : str, optional
         Earlier names of ``route`` and ``scheme`` (still accepted).
     body_weight_kg, seated_mass_kg : float, optional
@@ -1076,6 +1090,8 @@ def streamed_route(plan: RidePlan, progress=None) -> RideResult:
     # the same start as the in-memory route (initial_state)
     x0, v0, start = initial_state(plan.model, plan.system, plan.spec, first.displacement_m[0])
     total = chunks.n_samples
+    # threads only pay off over several chunks (a thread starts in about 0.1 ms)
+    overlap = total > first.n_samples and resolve_overlap(o.overlap)
 
     def report(done: int, _total: int) -> None:
         if progress is not None:
@@ -1090,8 +1106,9 @@ def streamed_route(plan: RidePlan, progress=None) -> RideResult:
         if plan.with_contact
         else (simulate_stream, plan.system, {})
     )
-    res = run(target, chain([first], chunks), o.scheme, consumers=plan.consumers(total),
-              x0=x0, v0=v0, f_interest_hz=30.0, progress=report, **extra)  # fmt: skip
+    with Prefetch(chain([first], chunks), overlap) as source:
+        res = run(target, source, o.scheme, consumers=plan.consumers(total), x0=x0, v0=v0,
+                  f_interest_hz=30.0, progress=report, overlap=overlap, **extra)  # fmt: skip
     notes += [start, *res["warnings"]]
     notes.append(
         f"summary only: {res['n_samples']} samples streamed in chunks of {o.chunk_samples}; "

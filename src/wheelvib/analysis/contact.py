@@ -143,6 +143,7 @@ from wheelvib.analysis.responses import (
 )
 from wheelvib.analysis.step import STEP_ALPHA, correct, finish, predict, solve
 from wheelvib.analysis.streaming import (
+    Background,
     ComfortConsumer,
     Consumer,
     FusionPlan,
@@ -1117,6 +1118,9 @@ def simulate_contact(
     engine : {"fast", "reference"}
     system, elements : optional
         As for :func:`newmark_contact` (held by the caller, not derived again).
+    overlap : bool or None
+        As for ``simulate_stream``: the streamed spectra of a chunk in a thread while the
+        fused kernel advances the next (None: on with two or more CPUs).
 
     Returns
     -------
@@ -1178,6 +1182,9 @@ class ContactStream:
     contact : {"linear", "unilateral"} or None
     system, elements : optional
         As for :func:`newmark_contact` (held by the caller, not derived again).
+    overlap : bool or None
+        As for ``simulate_stream``: the streamed spectra of a chunk in a thread while the
+        fused kernel advances the next (None: on with two or more CPUs).
     """
 
     def __init__(
@@ -1305,6 +1312,7 @@ def simulate_contact_stream(
     *,
     system: SystemMatrices | None = None,
     elements: ContactElements | None = None,
+    overlap: bool | None = None,
 ) -> dict[str, Any]:
     """:func:`wheelvib.analysis.streaming.simulate_stream` with contact.
 
@@ -1318,6 +1326,9 @@ def simulate_contact_stream(
         fused kernel.
     system, elements : optional
         As for :func:`newmark_contact` (held by the caller, not derived again).
+    overlap : bool or None
+        As for ``simulate_stream``: the streamed spectra of a chunk in a thread while the
+        fused kernel advances the next (None: on with two or more CPUs).
 
     Returns
     -------
@@ -1333,23 +1344,24 @@ def simulate_contact_stream(
     stream: ContactStream | None = None
     run: ContactStream | FusedStream | None = None
     warns: list[str] = []
-    for chunk in chunks:
-        if run is None:
-            stream = ContactStream(model_or_system, chunk.dt_s, scheme, x0=x0, v0=v0,
-                                   contact=contact, system=s, elements=elements)  # fmt: skip
-            run = stream if plan is None else stream.fused(plan)
-            if check:
-                warns = _check_contact_time_step(
-                    s, stream.elements, chunk.dt_s, scheme, f_interest_hz
-                )
-        if plan is None:
-            X, V, A = stream.advance(chunk)
-            for c in cons.values():
-                c.update(chunk.time_s, X, V, A)
-        else:
-            fused_update(cons, chunk, run.advance(chunk))
-        if progress is not None:
-            progress(run.n_samples, 0)
+    with Background(overlap if plan is not None and plan.acceleration else False) as side:
+        for chunk in chunks:
+            if run is None:
+                stream = ContactStream(model_or_system, chunk.dt_s, scheme, x0=x0, v0=v0,
+                                       contact=contact, system=s, elements=elements)  # fmt: skip
+                run = stream if plan is None else stream.fused(plan)
+                if check:
+                    warns = _check_contact_time_step(
+                        s, stream.elements, chunk.dt_s, scheme, f_interest_hz
+                    )
+            if plan is None:
+                X, V, A = stream.advance(chunk)
+                for c in cons.values():
+                    c.update(chunk.time_s, X, V, A)
+            else:
+                side.submit(fused_update, cons, chunk, run.advance(chunk))
+            if progress is not None:
+                progress(run.n_samples, 0)
     if run is None:
         raise InputDataError("no input chunks were given")
     if plan is not None:

@@ -26,7 +26,11 @@ equal those of this module's reference path (``fused=False``) to 1e-10 relative 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+import multiprocessing
+import os
+import queue
+import threading
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from typing import Any, NamedTuple, Protocol
 
 import numpy as np
@@ -47,11 +51,13 @@ from wheelvib.model.assembly import SystemMatrices
 from wheelvib.model.topology import Model
 
 __all__ = [
+    "Background",
     "ComfortConsumer",
     "Consumer",
     "HistoryConsumer",
     "NewmarkStream",
     "PeakRmsConsumer",
+    "Prefetch",
     "WelchConsumer",
     "simulate_stream",
     "simulate_summary",
@@ -60,6 +66,231 @@ __all__ = [
 ]
 
 DEFAULT_CHUNK = DEFAULT_CHUNK_SAMPLES
+
+
+# ------------------------------------------------------------- overlap on two cores (issue 24)
+#: Environment variable that sets the default of every ``overlap`` switch: ``0``/``off``/
+#: ``false``/``no`` (never), anything else (always); unset: :func:`default_overlap`'s rule.
+OVERLAP_ENV = "WHEELVIB_OVERLAP"
+
+
+def default_overlap() -> bool:
+    """Whether a streamed ride overlaps its stages in threads when ``overlap=None``.
+
+    :data:`OVERLAP_ENV` when set; otherwise on when this process may run on two or more
+    CPUs, and off inside a worker process (a sweep's, a calibration's or a Dask worker:
+    ``multiprocessing.parent_process()`` is set there), whose siblings already use the
+    cores.
+    """
+    env = os.environ.get(OVERLAP_ENV, "").strip().lower()
+    if env:
+        return env not in ("0", "off", "false", "no")
+    if multiprocessing.parent_process() is not None:
+        return False
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # not on Linux
+        cpus = os.cpu_count() or 1
+    return cpus >= 2
+
+
+def resolve_overlap(overlap: bool | None) -> bool:
+    """``overlap``, or :func:`default_overlap` for None."""
+    return default_overlap() if overlap is None else bool(overlap)
+
+
+_END = object()  # the end of a thread's queue
+_POLL_S = 0.05  # how often a blocked put looks at the stop flag
+
+
+class _Worker:
+    """One daemon thread and the queue it reads (the machinery of :class:`Prefetch` and
+    :class:`Background`): puts wait while the queue is full but give up once ``stop`` is
+    set, and :meth:`close` stops and joins the thread whatever it was doing."""
+
+    def __init__(self, target: Callable[[], None], name: str, size: int) -> None:
+        self.queue: queue.Queue = queue.Queue(maxsize=size)
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=target, name=name, daemon=True)
+
+    def put(self, item) -> bool:
+        """Put ``item``, waiting for room; False (not put) once stopped."""
+        while not self.stop.is_set():
+            try:
+                self.queue.put(item, timeout=_POLL_S)
+                return True
+            except queue.Full:
+                continue
+        return False
+
+    def close(self) -> None:
+        """Stop the thread and wait for it (its current item finishes; nothing after)."""
+        self.stop.set()
+        if not self.thread.is_alive():
+            return
+        while True:  # room for the end mark, so a thread waiting on get() wakes
+            try:
+                self.queue.get_nowait()
+            except queue.Empty:
+                break
+        try:
+            self.queue.put_nowait(_END)
+        except queue.Full:  # the thread refilled it meanwhile: it sees the stop flag
+            pass
+        self.thread.join()
+
+
+class Prefetch:
+    """An iterator of a chunk source advanced one chunk ahead in a thread.
+
+    While the caller integrates chunk i, a producer thread builds chunk i + 1 (the road
+    inputs: numpy and compiled loops that release the GIL). The chunks and their order are
+    those of the source, so the results are bit for bit those without the thread. The
+    source must yield chunks that stay valid after the next one is built (every wheelvib
+    generator allocates each chunk's arrays; a source that refills one buffer must not be
+    prefetched). An exception raised by the source is raised by :meth:`__next__` in the
+    caller's thread, the source's own exception (type, message and traceback). Use it as
+    a context manager (or call :meth:`close`): on leaving, the thread is stopped and
+    joined, so none is left running after an error or ``KeyboardInterrupt``.
+
+    Parameters
+    ----------
+    chunks : iterable
+    overlap : bool or None
+        False: no thread (iterates ``chunks`` directly); None: :func:`default_overlap`.
+    ahead : int
+        Chunks built ahead of the caller (1: the next one).
+    """
+
+    def __init__(self, chunks: Iterable, overlap: bool | None = None, ahead: int = 1) -> None:
+        self._source = iter(chunks)
+        self.overlap = resolve_overlap(overlap)
+        self._worker = _Worker(self._produce, "wheelvib-prefetch", max(1, int(ahead)))
+        self._done = False
+
+    def _produce(self) -> None:
+        w = self._worker
+        while not w.stop.is_set():
+            try:
+                item = next(self._source)
+            except StopIteration:
+                w.put((_END, None))
+                return
+            except BaseException as exc:  # handed to the caller's thread
+                w.put((_END, exc))
+                return
+            if not w.put((item, None)):
+                return
+
+    def __iter__(self) -> Prefetch:
+        return self
+
+    def __next__(self):
+        if self._done:
+            raise StopIteration
+        if not self.overlap:
+            return next(self._source)
+        if not self._worker.thread.is_alive() and not self._worker.stop.is_set():
+            if self._worker.thread.ident is None:
+                self._worker.thread.start()
+        item, exc = self._worker.queue.get()
+        if item is _END:
+            self._done = True
+            self._worker.thread.join()
+            if exc is not None:
+                raise exc
+            raise StopIteration
+        return item
+
+    def close(self) -> None:
+        """Stop and join the producer thread (idempotent)."""
+        self._done = True
+        self._worker.close()
+
+    def __enter__(self) -> Prefetch:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+class Background:
+    """Calls run in order in one thread beside the caller's (:meth:`submit`), e.g. the
+    streamed spectra of chunk i while the kernel advances chunk i + 1.
+
+    The calls run one after another in the order submitted, on the arguments given (the
+    caller must not change them afterwards): the same arithmetic in the same order as
+    calling them in place, so the results are bit for bit the same. At most ``backlog``
+    calls wait (``submit`` then blocks): memory stays bounded. The first exception a call
+    raises stops the later ones and is raised in the caller's thread by the next
+    :meth:`submit` or by :meth:`finish` (the call's own exception). Use it as a context
+    manager: :meth:`finish` waits for the calls (call it before reading their results);
+    leaving the block on an exception stops and joins the thread without running the
+    calls still waiting.
+
+    Parameters
+    ----------
+    overlap : bool or None
+        False: :meth:`submit` calls at once, in the caller's thread; None:
+        :func:`default_overlap`.
+    backlog : int
+    """
+
+    def __init__(self, overlap: bool | None = None, backlog: int = 2) -> None:
+        self.overlap = resolve_overlap(overlap)
+        self._worker = _Worker(self._work, "wheelvib-background", max(1, int(backlog)))
+        self._error: BaseException | None = None
+
+    def _work(self) -> None:
+        w = self._worker
+        while True:
+            item = w.queue.get()
+            if item is _END:
+                return
+            if self._error is not None or w.stop.is_set():
+                continue  # after an error or a stop: drain, run nothing
+            fn, args = item
+            try:
+                fn(*args)
+            except BaseException as exc:  # raised in the caller's thread
+                self._error = exc
+
+    def _raise(self) -> None:
+        if self._error is not None:
+            exc, self._error = self._error, None
+            self._worker.close()
+            raise exc
+
+    def submit(self, fn: Callable[..., Any], *args) -> None:
+        """Run ``fn(*args)`` after the calls submitted before (in the thread)."""
+        if not self.overlap:
+            fn(*args)
+            return
+        self._raise()
+        if self._worker.thread.ident is None:
+            self._worker.thread.start()
+        self._worker.put((fn, args))
+
+    def finish(self) -> None:
+        """Wait for every submitted call; raise the first exception one raised."""
+        w = self._worker
+        if self.overlap and w.thread.ident is not None and w.thread.is_alive():
+            w.put(_END)
+            w.thread.join()
+        self._raise()
+
+    def close(self) -> None:
+        """Stop and join the thread, dropping the calls not yet run (idempotent)."""
+        self._worker.close()
+
+    def __enter__(self) -> Background:
+        return self
+
+    def __exit__(self, exc_type, *exc) -> None:
+        if exc_type is None:
+            self.finish()
+        else:
+            self.close()
 
 
 # ----------------------------------------------------------------------------- the stream
@@ -429,6 +660,7 @@ def simulate_stream(
     fused: bool | None = None,
     *,
     method: str | NewmarkScheme | None = None,
+    overlap: bool | None = None,
 ) -> dict[str, Any]:
     """Run a chunked simulation and return each consumer's ``result()``.
 
@@ -456,6 +688,11 @@ def simulate_stream(
 
     method : str or NewmarkScheme, optional
         Earlier name of ``scheme`` (deprecated: warns).
+    overlap : bool, optional
+        On the fused path with streamed spectra, run each chunk's Welch segments
+        (:class:`WelchConsumer`) in a thread while the kernel advances the next chunk
+        (:class:`Background`: the same results bit for bit). None (default):
+        :func:`default_overlap` (on with two or more CPUs, off in worker processes).
 
     Returns
     -------
@@ -470,22 +707,23 @@ def simulate_stream(
     plan = _plan_or_refuse(cons, s.n_bodies, fused)
     stream: NewmarkStream | FusedStream | None = None
     warns: list[str] = []
-    for chunk in chunks:
-        if stream is None:
-            if check:
-                warns = check_time_step(s, chunk.dt_s, scheme, f_interest_hz)
+    with Background(overlap if plan is not None and plan.acceleration else False) as side:
+        for chunk in chunks:
+            if stream is None:
+                if check:
+                    warns = check_time_step(s, chunk.dt_s, scheme, f_interest_hz)
+                if plan is None:
+                    stream = NewmarkStream(s, chunk.dt_s, scheme, x0=x0, v0=v0)
+                else:
+                    stream = fused_stream(s, chunk.dt_s, scheme, plan, x0, v0)
             if plan is None:
-                stream = NewmarkStream(s, chunk.dt_s, scheme, x0=x0, v0=v0)
+                X, V, A = stream.advance(chunk)
+                for c in cons.values():
+                    c.update(chunk.time_s, X, V, A)
             else:
-                stream = fused_stream(s, chunk.dt_s, scheme, plan, x0, v0)
-        if plan is None:
-            X, V, A = stream.advance(chunk)
-            for c in cons.values():
-                c.update(chunk.time_s, X, V, A)
-        else:
-            fused_update(cons, chunk, stream.advance(chunk))
-        if progress is not None:
-            progress(stream.n_samples, 0)
+                side.submit(fused_update, cons, chunk, stream.advance(chunk))
+            if progress is not None:
+                progress(stream.n_samples, 0)
     if stream is None:
         raise InputDataError("no input chunks were given")
     if plan is not None:
