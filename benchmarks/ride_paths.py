@@ -13,6 +13,9 @@ Wk a_w, VDV, MTVV of every body, constant memory), the seed paper's model at dt 
   curb under it (the rear tyres lift off once: the law's correction runs);
 * the sine ride with streamed spectra (``spectra=True``, what the web page's time route
   asks) and with contact and spectra together;
+* the sine rides (summary, spectra, contact + spectra) in one thread (``overlap=False``:
+  the road's next chunk and the spectra are not built beside the kernel; the other rows
+  use the default, threads on two or more CPUs, which cut wall time, not CPU time);
 * the textbook Newmark loop (numpy, LU solve per step: ``peers.numpy_textbook``).
 
 Cost per step = slope between two ride durations (median of interleaved repeats), so
@@ -99,6 +102,13 @@ def bench_ride_paths(quick: bool) -> dict:
         ("contact (unilateral), curb 30 mm", path(ROADS["curb"], contact="unilateral")),
         ("spectra, sine road", path(ROADS["sine"], spectra=True)),
         ("contact + spectra, sine road", path(ROADS["sine"], contact="unilateral", spectra=True)),
+        # the same rides without the threads (overlap=False): CPU as above, wall = CPU
+        ("one thread: summary, sine road", path(ROADS["sine"], overlap=False)),
+        ("one thread: spectra, sine road", path(ROADS["sine"], spectra=True, overlap=False)),
+        (
+            "one thread: contact + spectra, sine road",
+            path(ROADS["sine"], contact="unilateral", spectra=True, overlap=False),
+        ),
     ]
     paths += [(f"inputs only, {LABELS[k]}", inputs(ROADS[k])) for k in ROADS]
     rows = []
@@ -106,13 +116,13 @@ def bench_ride_paths(quick: bool) -> dict:
         func(2.0)  # compile / cache load, first touch
         us, cpu, repeats = _slope(func, d1, d2, reps)
         rows.append({"name": name, "us_per_step": us, "cpu_us_per_step": cpu, "repeats": repeats})
-        print(f"  {name:40s} {us:8.3f} us/step (cpu {cpu:.3f})", flush=True)
+        print(f"  {name:42s} {us:8.3f} us/step (cpu {cpu:.3f})", flush=True)
     n1, n2 = (2_000, 6_000) if quick else (10_000, 40_000)
     problems = {n: peers.make_problem(system, n) for n in (n1, n2)}
     textbook, textbook_cpu, _ = _slope(
         lambda n: peers.numpy_textbook(problems[n]), n1, n2, reps, per=1.0
     )
-    print(f"  {'textbook numpy loop':40s} {textbook:8.3f} us/step (cpu {textbook_cpu:.3f})")
+    print(f"  {'textbook numpy loop':42s} {textbook:8.3f} us/step (cpu {textbook_cpu:.3f})")
     base, base_cpu = rows[0]["us_per_step"], rows[0]["cpu_us_per_step"]
     for r in rows:
         r["textbook_over_this"] = textbook / r["us_per_step"]
@@ -132,7 +142,7 @@ def report_lines(res: dict) -> list[str]:
     out = ["ride paths (wheelvib.ride summary_only, 13 DOF, 1 kHz; margin per step):"]
     for r in res["rows"]:
         out.append(
-            f"  {r['name']:40s} {r['us_per_step']:8.3f} us/step (cpu {r['cpu_us_per_step']:.3f})"
+            f"  {r['name']:42s} {r['us_per_step']:8.3f} us/step (cpu {r['cpu_us_per_step']:.3f})"
             f"  {r['over_summary']:5.2f}x summary (cpu {r['cpu_over_summary']:.2f}x)  "
             f"{r['textbook_over_this']:6.0f}x the textbook loop (cpu "
             f"{r['cpu_textbook_over_this']:.0f}x)"
