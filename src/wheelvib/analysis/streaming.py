@@ -190,9 +190,8 @@ class Prefetch:
             raise StopIteration
         if not self.overlap:
             return next(self._source)
-        if not self._worker.thread.is_alive() and not self._worker.stop.is_set():
-            if self._worker.thread.ident is None:
-                self._worker.thread.start()
+        if self._worker.thread.ident is None:  # started by the first chunk asked for
+            self._worker.thread.start()
         item, exc = self._worker.queue.get()
         if item is _END:
             self._done = True
