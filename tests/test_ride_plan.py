@@ -122,6 +122,18 @@ def test_streamed_plan_keeps_a_short_roads_chunks_and_equals_a_fresh_ride():
                                                    chunk_samples=500))  # fmt: skip
 
 
+def test_a_short_roads_chunks_are_built_as_consumed_and_kept_once_complete():
+    """The kept chunks are built as they are consumed (a prefetching thread builds them
+    beside the kernel), and kept only when the last one was built."""
+    plan = plan_ride(default_model(), JOINTS, 1.0, 2.0, summary_only=True, chunk_samples=500)
+    partial = plan.road_chunks()
+    head = next(partial)  # abandoned: nothing kept
+    first = list(plan.road_chunks())
+    assert first[0] is not head
+    assert np.array_equal(first[0].displacement_m, head.displacement_m)
+    assert list(plan.road_chunks())[0] is first[0]
+
+
 # ------------------------------------------------------------- the call path (issue 24)
 def _count_calls(monkeypatch, targets):
     """Wrap each (module, name) function in every loaded ``wheelvib`` module that holds it

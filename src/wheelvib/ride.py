@@ -384,18 +384,28 @@ class _InputCache:
         #: the in-memory inputs' parts (road, unevenness profile, per-wheel samples)
         self.parts = RoadInputStore()
 
-    def get(self, key: tuple, build):
+    def lookup(self, key: tuple):
+        """The entry of ``key``, or None."""
         for k, value, _ in self._entries:
             if k == key:
                 return value
-        value = build()
+        return None
+
+    def get(self, key: tuple, build):
+        value = self.lookup(key)
+        if value is None:
+            value = build()
+            self.store(key, value)
+        return value
+
+    def store(self, key: tuple, value) -> None:
+        """Keep ``value`` under ``key`` (the newest first, within :attr:`MAX_BYTES`)."""
         kept, total = [(key, value, _nbytes(value))], _nbytes(value)
         for entry in self._entries[: self.SIZE - 1]:
             if total + entry[2] <= self.MAX_BYTES:
                 kept.append(entry)
                 total += entry[2]
         self._entries = kept
-        return value
 
 
 @dataclass(frozen=True)
@@ -530,7 +540,9 @@ class RidePlan:
         """The streamed route's inputs, chunk by chunk: built as they are consumed (memory
         that does not grow with the duration), or, for a record of at most
         :data:`CHUNK_CACHE_MAX_VALUES` input values, built once and shared like
-        :meth:`road_inputs` (a sweep or an optimiser rides the same road many times)."""
+        :meth:`road_inputs` (a sweep or an optimiser rides the same road many times): also
+        built as consumed (so a prefetching thread builds them beside the kernel), and kept
+        once the last chunk was built."""
         m, o = self._need().model, self.options
 
         def build() -> RoadChunks:
@@ -544,15 +556,22 @@ class RidePlan:
                                 layout=self.layout)  # fmt: skip
         if (T / self.dt_s + 1) * len(m.inputs) > CHUNK_CACHE_MAX_VALUES:
             return build()
+        key = self._input_key("chunks", o.chunk_samples)
+        hit = self._inputs.lookup(key)
+        if hit is not None:
+            chunks, n_samples, dt, profile, constant = hit
+            return RoadChunks(iter(chunks), n_samples, dt, profile, constant)
+        rc = build()
+        meta = (rc.n_samples, rc.dt_s, rc.profile, rc.constant_memory)
 
-        def kept():
-            rc = build()
-            return list(rc), rc.n_samples, rc.dt_s, rc.profile, rc.constant_memory
+        def kept():  # built as consumed (by a prefetching thread too), kept once complete
+            done = []
+            for chunk in rc:
+                done.append(chunk)
+                yield chunk
+            self._inputs.store(key, (done, *meta))
 
-        chunks, n_samples, dt, profile, constant = self._inputs.get(
-            self._input_key("chunks", o.chunk_samples), kept
-        )
-        return RoadChunks(iter(chunks), n_samples, dt, profile, constant)
+        return RoadChunks(kept(), *meta)
 
     def consumers(self, n_samples: int) -> dict[str, Any]:
         """The streamed route's consumers of a record of ``n_samples`` samples."""
