@@ -133,3 +133,24 @@ def test_a_failing_progress_callback_leaves_no_thread(paper_model):
              chunk_samples=1000, spectra=True, overlap=True, progress=progress)  # fmt: skip
     assert len(seen) == 3
     assert not _ours()
+
+
+def test_a_failing_spectra_thread_raises_its_error_in_the_ride(paper_model, monkeypatch):
+    from wheelvib.analysis.spectral import StreamingWelch
+    from wheelvib.ride import ride
+
+    calls = []
+    update = StreamingWelch.update
+
+    def failing(self, chunk):
+        calls.append(len(chunk))
+        if len(calls) == 3:
+            raise FloatingPointError("segment 3 overflowed")
+        update(self, chunk)
+
+    monkeypatch.setattr(StreamingWelch, "update", failing)
+    with pytest.raises(FloatingPointError, match="segment 3 overflowed"):
+        ride(paper_model, "sine:f=2", 1.0, 12.0, dt_s=1e-3, summary_only=True,
+             chunk_samples=1000, spectra=True, overlap=True)  # fmt: skip
+    assert len(calls) == 3  # nothing after the failed call
+    assert not _ours()
