@@ -147,8 +147,9 @@ class Prefetch:
     inputs: numpy and compiled loops that release the GIL). The chunks and their order are
     those of the source, so the results are bit for bit those without the thread. The
     source must yield chunks that stay valid after the next one is built (every wheelvib
-    generator allocates each chunk's arrays; a source that refills one buffer must not be
-    prefetched). An exception raised by the source is raised by :meth:`__next__` in the
+    generator gives each chunk arrays of its own: new arrays or consecutive views of an
+    :class:`~wheelvib.excitation.base.OutputArena`, never written twice; a source that
+    refills one buffer must not be prefetched). An exception raised by the source is raised by :meth:`__next__` in the
     caller's thread, the source's own exception (type, message and traceback). Use it as
     a context manager (or call :meth:`close`): on leaving, the thread is stopped and
     joined, so none is left running after an error or ``KeyboardInterrupt``.
