@@ -151,9 +151,9 @@ class Prefetch:
     :class:`~wheelvib.excitation.base.OutputArena`, never written twice; a source that
     refills one buffer must not be prefetched). An exception raised by the source is
     raised by :meth:`__next__` in the caller's thread, the source's own exception (type,
-    message and traceback). Use it as
-    a context manager (or call :meth:`close`): on leaving, the thread is stopped and
-    joined, so none is left running after an error or ``KeyboardInterrupt``.
+    message and traceback). Use it as a context manager (or call :meth:`close`): on
+    leaving, the thread is stopped and joined, so none is left running after an error or
+    ``KeyboardInterrupt``.
 
     Parameters
     ----------
