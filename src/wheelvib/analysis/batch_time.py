@@ -57,7 +57,6 @@ from wheelvib.analysis.fused import (
     I_STAT,
     N_ACC,
     N_IST,
-    TINY,
     TINY_EVERY,
     W_PEAK,
     W_SUM2,
@@ -71,6 +70,7 @@ from wheelvib.analysis.fused import (
     accumulators_from_state,
     check_chunk,
     finalize,
+    flush_tiny,
     new_metric_state,
     weighting_sections,
     window_samples,
@@ -170,6 +170,8 @@ def _lanes_core(
     z1 = np.empty((nsec, nwl))
     z2 = np.empty((nsec, nwl))
     ringf = ring.reshape((m, nwl))
+    z1f = z1.reshape(nsec * nwl)  # flat views for the TINY flush
+    z2f = z2.reshape(nsec * nwl)
     for s in range(nsec):
         for t in range(nwl):
             z1[s, t] = zf[s, 0].reshape(nwl)[t]
@@ -247,21 +249,12 @@ def _lanes_core(
                     w_max[t] = np.maximum(w_max[t], w_win[t])
         ist[I_BLOCK] += 1
         if (ist[I_BLOCK] & (TINY_EVERY - 1)) == 0:
-            for t in range(nl):
-                if abs(xf[t]) < TINY:
-                    xf[t] = 0.0
-                if abs(vf[t]) < TINY:
-                    vf[t] = 0.0
-                if abs(af[t]) < TINY:
-                    af[t] = 0.0
-                if abs(rf[t]) < TINY:
-                    rf[t] = 0.0
-            for s in range(nsec):
-                for t in range(nwl):
-                    if abs(z1[s, t]) < TINY:
-                        z1[s, t] = 0.0
-                    if abs(z2[s, t]) < TINY:
-                        z2[s, t] = 0.0
+            flush_tiny(xf)
+            flush_tiny(vf)
+            flush_tiny(af)
+            flush_tiny(rf)
+            flush_tiny(z1f)
+            flush_tiny(z2f)
         if ist[I_BLOCK] == FLUSH_SAMPLES:
             for i in range(n):
                 for q in range(LANES):

@@ -141,6 +141,24 @@ N_IST = 4
 # of a loop over npad. Per lane the operations and their order are those of the loops they
 # replace (bit for bit the same values).
 @njit_inline
+def _tiny1(z):  # pragma: no cover - compiled
+    """z, or +0.0 where |z| < TINY, without a branch: (|z| >= TINY) z + 0.0 is z itself for
+    every other z (inf and NaN included) and +0.0 (never -0.0) for the flushed ones: the
+    value ``if abs(z) < TINY: z = 0.0`` gives."""
+    return (abs(z) >= TINY) * z + 0.0
+
+
+@njit_inline
+def flush_tiny(z):  # pragma: no cover - compiled
+    """z[i] = 0.0 where |z[i]| < TINY (``z`` 1-D), branch-free (:func:`_tiny1`): stored
+    unconditionally, so a vectorised loop needs no masked stores (``vmaskmovpd``,
+    microcoded on AMD Zen 3), and the inlined helper holds no ``if``, so it leaves no
+    reference count in the loop (module step, "Why the step was slow")."""
+    for i in range(z.shape[0]):
+        z[i] = _tiny1(z[i])
+
+
+@njit_inline
 def _section1(xc, z1, z2, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
     """One second-order section, direct form II transposed as ``scipy.signal.sosfilt``:
     (y, new z1, new z2) of input xc and state (z1, z2)."""
@@ -274,6 +292,8 @@ def _fused_core(
         for i in range(npad):
             z1[s, i] = zf[s, 0, i]
             z2[s, i] = zf[s, 1, i]
+    z1f = z1.reshape(nsec * npad)  # flat views for the TINY flush
+    z2f = z2.reshape(nsec * npad)
     x_peak = acc[X_PEAK].copy()
     x_blk2 = acc[B_X_SUM2].copy()
     a_peak = acc[A_PEAK].copy()
@@ -338,21 +358,12 @@ def _fused_core(
         if (ist[I_BLOCK] & (TINY_EVERY - 1)) == 0:
             # values below TINY are set to zero: a response decaying on a flat road would
             # otherwise reach subnormal numbers, whose arithmetic is ~100x slower
-            for i in range(npad):
-                if abs(x[i]) < TINY:
-                    x[i] = 0.0
-                if abs(v[i]) < TINY:
-                    v[i] = 0.0
-                if abs(a[i]) < TINY:
-                    a[i] = 0.0
-                if abs(r[i]) < TINY:
-                    r[i] = 0.0
-            for s in range(nsec):
-                for i in range(npad):
-                    if abs(z1[s, i]) < TINY:
-                        z1[s, i] = 0.0
-                    if abs(z2[s, i]) < TINY:
-                        z2[s, i] = 0.0
+            flush_tiny(x)
+            flush_tiny(v)
+            flush_tiny(a)
+            flush_tiny(r)
+            flush_tiny(z1f)
+            flush_tiny(z2f)
         if ist[I_BLOCK] == FLUSH_SAMPLES:
             # block sums into the totals (bounded rounding growth of long sums)
             for i in range(npad):
