@@ -986,9 +986,9 @@ def ride(
         chunk by chunk (Welch, :class:`wheelvib.analysis.streaming.WelchConsumer`), kept in
         ``RideResult.psd``. Off by default: the fused kernel (:mod:`wheelvib.analysis.fused`)
         then writes every chunk's accelerations and each Welch segment is transformed, which
-        adds about half a summary ride's cost per step (docs/performance.md, "Where a
-        contact ride's and a spectra ride's extra time went"). The in-memory route always
-        has its spectra.
+        adds 0.15-0.2 us of CPU per step, most of a summary ride's cost (on a second core
+        with ``overlap``; docs/performance.md, "Spectra and chunks beside the kernel").
+        The in-memory route always has its spectra.
     overlap : bool, optional
         Streamed time route (``summary_only``) of more than one chunk: build the road's next
         chunk in a thread (:class:`wheelvib.analysis.streaming.Prefetch`) and transform the
