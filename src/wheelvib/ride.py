@@ -63,7 +63,6 @@ from wheelvib.analysis.stationary import stationary_response
 from wheelvib.analysis.streaming import (
     ComfortConsumer,
     PeakRmsConsumer,
-    Prefetch,
     WelchConsumer,
     resolve_overlap,
     simulate_stream,
@@ -990,12 +989,12 @@ def ride(
         with ``overlap``; docs/performance.md, "Spectra and chunks beside the kernel").
         The in-memory route always has its spectra.
     overlap : bool, optional
-        Streamed time route (``summary_only``) of more than one chunk: build the road's next
-        chunk in a thread (:class:`wheelvib.analysis.streaming.Prefetch`) and transform the
-        spectra of a chunk in another (:class:`~wheelvib.analysis.streaming.Background`)
-        while the kernel advances, so the stages share two cores: the same numbers bit for
-        bit, less wall time (not less CPU time). None (default): on with two or more CPUs,
-        off inside worker processes and when ``WHEELVIB_OVERLAP=0``
+        Streamed time route (``summary_only``) with ``spectra`` over more than one chunk:
+        transform the spectra of a chunk in a thread
+        (:class:`wheelvib.analysis.streaming.Background`) while the kernel advances the
+        next, so the two share two cores: the same numbers bit for bit, less wall time (not
+        less CPU time). None (default): on with two or more CPUs, off inside worker
+        processes and when ``WHEELVIB_OVERLAP=0``
         (:func:`wheelvib.analysis.streaming.default_overlap`); docs/rides.md.
     method, integrator : str, optional
         Earlier names of ``route`` and ``scheme`` (still accepted).
@@ -1109,8 +1108,10 @@ def streamed_route(plan: RidePlan, progress=None) -> RideResult:
     # the same start as the in-memory route (initial_state)
     x0, v0, start = initial_state(plan.model, plan.system, plan.spec, first.displacement_m[0])
     total = chunks.n_samples
-    # threads only pay off over several chunks (a thread starts in about 0.1 ms)
-    overlap = total > first.n_samples and resolve_overlap(o.overlap)
+    # the spectra's thread only pays off over several chunks (it starts in about 0.1 ms);
+    # the road's chunks are not prefetched (Prefetch): measured, it cost more than the
+    # inputs' 0.03 us/step (docs/performance.md, "Spectra and chunks beside the kernel")
+    overlap = o.spectra and total > first.n_samples and resolve_overlap(o.overlap)
 
     def report(done: int, _total: int) -> None:
         if progress is not None:
@@ -1125,9 +1126,9 @@ def streamed_route(plan: RidePlan, progress=None) -> RideResult:
         if plan.with_contact
         else (simulate_stream, plan.system, {})
     )
-    with Prefetch(chain([first], chunks), overlap) as source:
-        res = run(target, source, o.scheme, consumers=plan.consumers(total), x0=x0, v0=v0,
-                  f_interest_hz=30.0, progress=report, overlap=overlap, **extra)  # fmt: skip
+    res = run(target, chain([first], chunks), o.scheme, consumers=plan.consumers(total),
+              x0=x0, v0=v0, f_interest_hz=30.0, progress=report, overlap=overlap,
+              **extra)  # fmt: skip
     notes += [start, *res["warnings"]]
     notes.append(
         f"summary only: {res['n_samples']} samples streamed in chunks of {o.chunk_samples}; "

@@ -143,6 +143,11 @@ class _Worker:
 class Prefetch:
     """An iterator of a chunk source advanced one chunk ahead in a thread.
 
+    Not used by the ride routes: with the road generators of this version (about 0.03
+    us/step for a sine, joints or a curb) the chunks' transfer to the kernel's core cost
+    more than building them (docs/performance.md, "Spectra and chunks beside the kernel");
+    for an expensive source of your own it may pay.
+
     While the caller integrates chunk i, a producer thread builds chunk i + 1 (the road
     inputs: numpy and compiled loops that release the GIL). The chunks and their order are
     those of the source, so the results are bit for bit those without the thread. The
