@@ -540,7 +540,7 @@ class RidePlan:
         that does not grow with the duration), or, for a record of at most
         :data:`CHUNK_CACHE_MAX_VALUES` input values, built once and shared like
         :meth:`road_inputs` (a sweep or an optimiser rides the same road many times): also
-        built as consumed (so a prefetching thread builds them beside the kernel), and kept
+        built as consumed (not all before the ride starts), and kept
         once the last chunk was built."""
         m, o = self._need().model, self.options
 
@@ -563,7 +563,7 @@ class RidePlan:
         rc = build()
         meta = (rc.n_samples, rc.dt_s, rc.profile, rc.constant_memory)
 
-        def kept():  # built as consumed (by a prefetching thread too), kept once complete
+        def kept():  # built as consumed, kept once complete
             done = []
             for chunk in rc:
                 done.append(chunk)
