@@ -123,8 +123,8 @@ def test_streamed_plan_keeps_a_short_roads_chunks_and_equals_a_fresh_ride():
 
 
 def test_a_short_roads_chunks_are_built_as_consumed_and_kept_once_complete():
-    """The kept chunks are built as they are consumed (a prefetching thread builds them
-    beside the kernel), and kept only when the last one was built."""
+    """The kept chunks are built as they are consumed (not all before the ride starts),
+    and kept only when the last one was built."""
     plan = plan_ride(default_model(), JOINTS, 1.0, 2.0, summary_only=True, chunk_samples=500)
     partial = plan.road_chunks()
     head = next(partial)  # abandoned: nothing kept
