@@ -64,6 +64,7 @@ from wheelvib.analysis.streaming import (
     ComfortConsumer,
     PeakRmsConsumer,
     WelchConsumer,
+    resolve_overlap,
     simulate_stream,
 )
 from wheelvib.analysis.timestep import RideTimeStep, ride_time_base
@@ -347,6 +348,9 @@ class RideOptions:
     events_per_day: float | None = None
     bodies: tuple[str, ...] | None = None
     spectra: bool = False
+    #: streamed route: the road's next chunk and the spectra beside the kernel, in threads
+    #: (None: :func:`wheelvib.analysis.streaming.default_overlap`)
+    overlap: bool | None = None
     #: the requested duration and time step (the plan holds the resolved ones)
     duration_s: float | None = None
     dt_s: float | None = None
@@ -379,18 +383,28 @@ class _InputCache:
         #: the in-memory inputs' parts (road, unevenness profile, per-wheel samples)
         self.parts = RoadInputStore()
 
-    def get(self, key: tuple, build):
+    def lookup(self, key: tuple):
+        """The entry of ``key``, or None."""
         for k, value, _ in self._entries:
             if k == key:
                 return value
-        value = build()
+        return None
+
+    def get(self, key: tuple, build):
+        value = self.lookup(key)
+        if value is None:
+            value = build()
+            self.store(key, value)
+        return value
+
+    def store(self, key: tuple, value) -> None:
+        """Keep ``value`` under ``key`` (the newest first, within :attr:`MAX_BYTES`)."""
         kept, total = [(key, value, _nbytes(value))], _nbytes(value)
         for entry in self._entries[: self.SIZE - 1]:
             if total + entry[2] <= self.MAX_BYTES:
                 kept.append(entry)
                 total += entry[2]
         self._entries = kept
-        return value
 
 
 @dataclass(frozen=True)
@@ -525,7 +539,9 @@ class RidePlan:
         """The streamed route's inputs, chunk by chunk: built as they are consumed (memory
         that does not grow with the duration), or, for a record of at most
         :data:`CHUNK_CACHE_MAX_VALUES` input values, built once and shared like
-        :meth:`road_inputs` (a sweep or an optimiser rides the same road many times)."""
+        :meth:`road_inputs` (a sweep or an optimiser rides the same road many times): also
+        built as consumed (not all before the ride starts), and kept
+        once the last chunk was built."""
         m, o = self._need().model, self.options
 
         def build() -> RoadChunks:
@@ -539,15 +555,22 @@ class RidePlan:
                                 layout=self.layout)  # fmt: skip
         if (T / self.dt_s + 1) * len(m.inputs) > CHUNK_CACHE_MAX_VALUES:
             return build()
+        key = self._input_key("chunks", o.chunk_samples)
+        hit = self._inputs.lookup(key)
+        if hit is not None:
+            chunks, n_samples, dt, profile, constant = hit
+            return RoadChunks(iter(chunks), n_samples, dt, profile, constant)
+        rc = build()
+        meta = (rc.n_samples, rc.dt_s, rc.profile, rc.constant_memory)
 
-        def kept():
-            rc = build()
-            return list(rc), rc.n_samples, rc.dt_s, rc.profile, rc.constant_memory
+        def kept():  # built as consumed, kept once complete
+            done = []
+            for chunk in rc:
+                done.append(chunk)
+                yield chunk
+            self._inputs.store(key, (done, *meta))
 
-        chunks, n_samples, dt, profile, constant = self._inputs.get(
-            self._input_key("chunks", o.chunk_samples), kept
-        )
-        return RoadChunks(iter(chunks), n_samples, dt, profile, constant)
+        return RoadChunks(kept(), *meta)
 
     def consumers(self, n_samples: int) -> dict[str, Any]:
         """The streamed route's consumers of a record of ``n_samples`` samples."""
@@ -886,6 +909,7 @@ def ride(
     events_per_day: float | None = None,
     bodies: Sequence[str] | None = None,
     spectra: bool = False,
+    overlap: bool | None = None,
     method: str | None = None,
     integrator: str | None = None,
     body_weight_kg: float | None = None,
@@ -961,9 +985,17 @@ def ride(
         chunk by chunk (Welch, :class:`wheelvib.analysis.streaming.WelchConsumer`), kept in
         ``RideResult.psd``. Off by default: the fused kernel (:mod:`wheelvib.analysis.fused`)
         then writes every chunk's accelerations and each Welch segment is transformed, which
-        adds about half a summary ride's cost per step (docs/performance.md, "Where a
-        contact ride's and a spectra ride's extra time went"). The in-memory route always
-        has its spectra.
+        adds 0.15-0.2 us of CPU per step, most of a summary ride's cost (on a second core
+        with ``overlap``; docs/performance.md, "Spectra and chunks beside the kernel").
+        The in-memory route always has its spectra.
+    overlap : bool, optional
+        Streamed time route (``summary_only``) with ``spectra`` over more than one chunk:
+        transform the spectra of a chunk in a thread
+        (:class:`wheelvib.analysis.streaming.Background`) while the kernel advances the
+        next, so the two share two cores: the same numbers bit for bit, less wall time (not
+        less CPU time). None (default): on with two or more CPUs, off inside worker
+        processes and when ``WHEELVIB_OVERLAP=0``
+        (:func:`wheelvib.analysis.streaming.default_overlap`); docs/rides.md.
     method, integrator : str, optional
         Earlier names of ``route`` and ``scheme`` (still accepted).
     body_weight_kg, seated_mass_kg : float, optional
@@ -1076,6 +1108,10 @@ def streamed_route(plan: RidePlan, progress=None) -> RideResult:
     # the same start as the in-memory route (initial_state)
     x0, v0, start = initial_state(plan.model, plan.system, plan.spec, first.displacement_m[0])
     total = chunks.n_samples
+    # the spectra's thread only pays off over several chunks (it starts in about 0.1 ms);
+    # the road's chunks are not prefetched (Prefetch): measured, it cost more than the
+    # inputs' 0.03 us/step (docs/performance.md, "Spectra and chunks beside the kernel")
+    overlap = o.spectra and total > first.n_samples and resolve_overlap(o.overlap)
 
     def report(done: int, _total: int) -> None:
         if progress is not None:
@@ -1091,7 +1127,8 @@ def streamed_route(plan: RidePlan, progress=None) -> RideResult:
         else (simulate_stream, plan.system, {})
     )
     res = run(target, chain([first], chunks), o.scheme, consumers=plan.consumers(total),
-              x0=x0, v0=v0, f_interest_hz=30.0, progress=report, **extra)  # fmt: skip
+              x0=x0, v0=v0, f_interest_hz=30.0, progress=report, overlap=overlap,
+              **extra)  # fmt: skip
     notes += [start, *res["warnings"]]
     notes.append(
         f"summary only: {res['n_samples']} samples streamed in chunks of {o.chunk_samples}; "
