@@ -1112,6 +1112,10 @@ def streamed_route(plan: RidePlan, progress=None) -> RideResult:
     # the road's chunks are not prefetched (Prefetch): measured, it cost more than the
     # inputs' 0.03 us/step (docs/performance.md, "Spectra and chunks beside the kernel")
     overlap = o.spectra and total > first.n_samples and resolve_overlap(o.overlap)
+    description = first.description
+    # the first chunk is handed over, not held: kept here it would pin its arena buffer
+    # (8 MB, excitation.base.OutputArena) for the whole ride
+    source, first = chain([first], chunks), None
 
     def report(done: int, _total: int) -> None:
         if progress is not None:
@@ -1126,7 +1130,7 @@ def streamed_route(plan: RidePlan, progress=None) -> RideResult:
         if plan.with_contact
         else (simulate_stream, plan.system, {})
     )
-    res = run(target, chain([first], chunks), o.scheme, consumers=plan.consumers(total),
+    res = run(target, source, o.scheme, consumers=plan.consumers(total),
               x0=x0, v0=v0, f_interest_hz=30.0, progress=report, overlap=overlap,
               **extra)  # fmt: skip
     notes += [start, *res["warnings"]]
@@ -1136,7 +1140,7 @@ def streamed_route(plan: RidePlan, progress=None) -> RideResult:
     )
     bodies = {b: _metric_verdict(plan, res["comfort"][b], res["peaks"][b]) for b in plan.judged}
     return _result(plan, bodies, float(res["duration_s"]), notes, profile=chunks.profile,
-                   summary_only=True, description=first.description,
+                   summary_only=True, description=description,
                    contact=res.get("contact"), psd=res.get("psd"))  # fmt: skip
 
 
