@@ -143,15 +143,14 @@ from wheelvib.analysis.responses import (
 )
 from wheelvib.analysis.step import STEP_ALPHA, correct, finish, predict, solve
 from wheelvib.analysis.streaming import (
-    Background,
     ComfortConsumer,
     Consumer,
     FusionPlan,
     PeakRmsConsumer,
     _plan_or_refuse,
+    drive_chunks,
     fused_load,
     fused_stream,
-    fused_update,
 )
 from wheelvib.analysis.timestep import check_time_step
 from wheelvib.errors import InputDataError, ModelError, ParameterError, TimeStepError
@@ -1341,29 +1340,19 @@ def simulate_contact_stream(
     scheme = get_scheme(method)
     cons = dict(consumers) if consumers is not None else {"summary": PeakRmsConsumer(s.body_names)}
     plan = _plan_or_refuse(cons, s.n_bodies, fused)
-    stream: ContactStream | None = None
-    run: ContactStream | FusedStream | None = None
+    streams: list[ContactStream] = []
     warns: list[str] = []
-    with Background(overlap if plan is not None and plan.acceleration else False) as side:
-        for chunk in chunks:
-            if run is None:
-                stream = ContactStream(model_or_system, chunk.dt_s, scheme, x0=x0, v0=v0,
-                                       contact=contact, system=s, elements=elements)  # fmt: skip
-                run = stream if plan is None else stream.fused(plan)
-                if check:
-                    warns = _check_contact_time_step(
-                        s, stream.elements, chunk.dt_s, scheme, f_interest_hz
-                    )
-            if plan is None:
-                X, V, A = stream.advance(chunk)
-                for c in cons.values():
-                    c.update(chunk.time_s, X, V, A)
-            else:
-                side.submit(fused_update, cons, chunk, run.advance(chunk))
-            if progress is not None:
-                progress(run.n_samples, 0)
-    if run is None:
-        raise InputDataError("no input chunks were given")
+
+    def begin(dt_s: float) -> ContactStream | FusedStream:
+        stream = ContactStream(model_or_system, dt_s, scheme, x0=x0, v0=v0,
+                               contact=contact, system=s, elements=elements)  # fmt: skip
+        streams.append(stream)
+        if check:
+            warns.extend(_check_contact_time_step(s, stream.elements, dt_s, scheme, f_interest_hz))
+        return stream if plan is None else stream.fused(plan)
+
+    run = drive_chunks(chunks, begin, plan, cons, overlap, progress)
+    stream = streams[0]
     if plan is not None:
         fused_load(cons, run)
         stream.n_samples = run.n_samples

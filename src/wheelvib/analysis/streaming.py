@@ -59,6 +59,7 @@ __all__ = [
     "PeakRmsConsumer",
     "Prefetch",
     "WelchConsumer",
+    "drive_chunks",
     "simulate_stream",
     "simulate_summary",
     "sine_chunks",
@@ -652,6 +653,38 @@ def _plan_or_refuse(
     return plan
 
 
+def drive_chunks(
+    chunks: Iterable[WheelInputs],
+    begin: Callable[[float], Any],
+    plan: FusionPlan | None,
+    consumers: Mapping[str, Consumer],
+    overlap: bool | None,
+    progress: Callable[[int, int], None] | None,
+) -> Any:
+    """The chunk loop of :func:`simulate_stream` and
+    :func:`wheelvib.analysis.contact.simulate_contact_stream`: ``begin(dt_s)`` makes the
+    stream at the first chunk, every chunk is advanced and handed to the consumers (the
+    reference path: its outputs; the fused path, ``plan`` given: :func:`fused_update`, in
+    the :class:`Background` thread when ``overlap`` and the plan streams spectra), then
+    ``progress(done_samples, 0)``. Returns the stream; refuses an empty ``chunks``."""
+    run = None
+    with Background(overlap if plan is not None and plan.acceleration else False) as side:
+        for chunk in chunks:
+            if run is None:
+                run = begin(chunk.dt_s)
+            if plan is None:
+                X, V, A = run.advance(chunk)
+                for c in consumers.values():
+                    c.update(chunk.time_s, X, V, A)
+            else:
+                side.submit(fused_update, consumers, chunk, run.advance(chunk))
+            if progress is not None:
+                progress(run.n_samples, 0)
+    if run is None:
+        raise InputDataError("no input chunks were given")
+    return run
+
+
 @renamed_keywords(method="scheme")
 def simulate_stream(
     model_or_system: Model | SystemMatrices,
@@ -711,27 +744,16 @@ def simulate_stream(
     scheme = get_scheme(method)
     cons = dict(consumers) if consumers is not None else {"summary": PeakRmsConsumer(s.body_names)}
     plan = _plan_or_refuse(cons, s.n_bodies, fused)
-    stream: NewmarkStream | FusedStream | None = None
     warns: list[str] = []
-    with Background(overlap if plan is not None and plan.acceleration else False) as side:
-        for chunk in chunks:
-            if stream is None:
-                if check:
-                    warns = check_time_step(s, chunk.dt_s, scheme, f_interest_hz)
-                if plan is None:
-                    stream = NewmarkStream(s, chunk.dt_s, scheme, x0=x0, v0=v0)
-                else:
-                    stream = fused_stream(s, chunk.dt_s, scheme, plan, x0, v0)
-            if plan is None:
-                X, V, A = stream.advance(chunk)
-                for c in cons.values():
-                    c.update(chunk.time_s, X, V, A)
-            else:
-                side.submit(fused_update, cons, chunk, stream.advance(chunk))
-            if progress is not None:
-                progress(stream.n_samples, 0)
-    if stream is None:
-        raise InputDataError("no input chunks were given")
+
+    def begin(dt_s: float) -> NewmarkStream | FusedStream:
+        if check:
+            warns.extend(check_time_step(s, dt_s, scheme, f_interest_hz))
+        if plan is None:
+            return NewmarkStream(s, dt_s, scheme, x0=x0, v0=v0)
+        return fused_stream(s, dt_s, scheme, plan, x0, v0)
+
+    stream = drive_chunks(chunks, begin, plan, cons, overlap, progress)
     if plan is not None:
         fused_load(cons, stream)
     out: dict[str, Any] = {name: c.result() for name, c in cons.items()}
