@@ -14,7 +14,7 @@ from wheelvib.errors import InputDataError
 from wheelvib.excitation import enveloping, roads, sines, wheels
 from wheelvib.excitation.base import OutputArena, generated_inputs
 from wheelvib.excitation.events import bump, curb
-from wheelvib.excitation.road_spec import iter_road_inputs, parse_road, road_event
+from wheelvib.excitation.road_spec import iter_road_inputs, parse_road, road_event, road_inputs
 
 EPS = np.finfo(float).eps
 
@@ -198,3 +198,12 @@ def test_generated_inputs_checks_its_time_step(dt):
     z = np.zeros((3, 1))
     with pytest.raises(wv.errors.ParameterError, match="dt_s"):
         generated_inputs(np.arange(3) * 1e-3, z, z, ("w",), "", dt)
+
+
+@pytest.mark.parametrize("dt", [0.0, float("nan"), -1e-3])
+def test_road_inputs_refuse_a_bad_time_step_by_name(model, dt):
+    """dt = 0 through the excitation API raised a bare ZeroDivisionError (review of 9ecd17d,
+    an older fault): both builders name the time step now."""
+    for build in (road_inputs, iter_road_inputs):
+        with pytest.raises(wv.errors.ParameterError, match="dt must be > 0 s"):
+            build(model, "iso8608:C", 1.0, 5.0, dt)

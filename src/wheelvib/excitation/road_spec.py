@@ -349,6 +349,7 @@ def road_inputs(
     :func:`wheel_layout`, if the caller holds it, e.g. a :class:`wheelvib.ride.RidePlan`;
     ``store``: a :class:`RoadInputStore` of rides of this road and speed, whose parts are
     reused where they are the same)."""
+    _check_dt(dt_s)
     spec = parse_road(spec) if isinstance(spec, str) else spec
     if store is not None:
         return store.road_inputs(model, spec, speed_m_s, duration_s, dt_s, seed, coherence,
@@ -592,6 +593,16 @@ class RoadChunks:
         return next(self._it)
 
 
+def _check_dt(dt_s: float) -> None:
+    """Refuse a time step that is not a finite number > 0 s before anything divides by it."""
+    try:
+        dt = float(dt_s)
+    except (TypeError, ValueError):
+        dt = math.nan
+    if not (math.isfinite(dt) and dt > 0):
+        raise ParameterError(f"dt must be > 0 s, got {dt_s!r}")
+
+
 def iter_road_inputs(
     model: Model,
     spec_or_road: RoadSpec | str,
@@ -608,6 +619,7 @@ def iter_road_inputs(
     """:func:`road_inputs` as an iterator of consecutive chunks of ``chunk_samples`` samples
     (see :func:`_iter_road_only_inputs`), the model's unevenness added chunk by chunk
     (``layout`` as for :func:`road_inputs`)."""
+    _check_dt(dt_s)
     road = _iter_road_only_inputs(
         model, spec_or_road, speed_m_s, duration_s, dt_s, seed, chunk_samples, coherence,
         band_hz, layout,
