@@ -348,8 +348,8 @@ class RideOptions:
     events_per_day: float | None = None
     bodies: tuple[str, ...] | None = None
     spectra: bool = False
-    #: streamed route: the road's next chunk and the spectra beside the kernel, in threads
-    #: (None: :func:`wheelvib.analysis.streaming.default_overlap`)
+    #: streamed route with spectra: each chunk's Welch segments in a thread beside the
+    #: kernel (None: :func:`wheelvib.analysis.streaming.default_overlap`)
     overlap: bool | None = None
     #: the requested duration and time step (the plan holds the resolved ones)
     duration_s: float | None = None
