@@ -1108,10 +1108,12 @@ def streamed_route(plan: RidePlan, progress=None) -> RideResult:
     # the same start as the in-memory route (initial_state)
     x0, v0, start = initial_state(plan.model, plan.system, plan.spec, first.displacement_m[0])
     total = chunks.n_samples
-    # the spectra's thread only pays off over several chunks (it starts in about 0.1 ms);
-    # the road's chunks are not prefetched (Prefetch): measured, it cost more than the
-    # inputs' 0.03 us/step (docs/performance.md, "Spectra and chunks beside the kernel")
-    overlap = o.spectra and total > first.n_samples and resolve_overlap(o.overlap)
+    # the second thread (the spectra's Welch pass, or without spectra the weighting pass)
+    # only pays off over several chunks (it starts in about 0.1 ms); the road's chunks are
+    # not prefetched (Prefetch): measured, it cost more than the inputs' 0.03 us/step
+    # (docs/performance.md, "Spectra and chunks beside the kernel", "Weighting on the
+    # second core")
+    overlap = total > first.n_samples and resolve_overlap(o.overlap)
     description = first.description
     # the first chunk is handed over, not held: kept here it would pin its arena buffer
     # (8 MB, excitation.base.OutputArena) for the whole ride

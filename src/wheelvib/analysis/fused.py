@@ -89,6 +89,21 @@ from wheelvib.analysis.modal import as_system
 from wheelvib.analysis.newmark import NewmarkScheme, get_scheme
 from wheelvib.analysis.step import STEP_ALPHA, correct, finish, predict, solve
 from wheelvib.analysis.timestep import check_time_step
+from wheelvib.analysis.weigh_pass import (
+    FLUSH_SAMPLES,
+    TINY,
+    TINY_EVERY,
+    V_B2,
+    V_B4,
+    V_MAX,
+    V_PK,
+    V_T2,
+    V_T4,
+    V_WIN,
+    flush_tiny,
+    new_weigh_state,
+    weigh_rows,
+)
 from wheelvib.comfort.weighting import min_record_rate_hz, min_sample_rate_hz, weighting_sos
 from wheelvib.errors import InputDataError, ParameterError
 from wheelvib.excitation.base import WheelInputs
@@ -111,17 +126,6 @@ __all__ = [
     "window_samples",
 ]
 
-#: Samples summed into the block accumulators before they are added to the totals.
-FLUSH_SAMPLES = 1024
-#: State values (x, v, a, r, filter states) below this magnitude are set to zero every
-#: TINY_EVERY samples. A response that decays on a flat stretch of road would otherwise
-#: sink into subnormal numbers (below 2.2e-308), whose arithmetic is ~100x slower; 1e-60
-#: keeps every square and fourth power of the reductions normal (1e-240), and changes the
-#: metrics by nothing representable (a change of at most 1e-60 in a state of a stable
-#: linear system). Not a physical threshold: 1e-60 (SI units) is far below any resolution.
-TINY = 1e-60
-TINY_EVERY = 16  # a power of two dividing FLUSH_SAMPLES
-
 # rows of the float accumulator array (n_acc, npad)
 W_SUM2, W_SUM4, W_PEAK, W_WIN, W_WINMAX = 0, 1, 2, 3, 4
 X_PEAK, X_SUM2, A_PEAK, A_SUM2 = 5, 6, 7, 8
@@ -130,6 +134,10 @@ N_ACC = 13
 # entries of the integer state (n_ist,)
 I_POS, I_SEEN, I_STAT, I_BLOCK = 0, 1, 2, 3
 N_IST = 4
+#: Samples the step advances before its buffered accelerations are handed to the deferred
+#: weighting pass (:class:`FusedStream` ``defer_weighting``): 4096 x 16 lanes, 512 kB a
+#: buffer (docs/performance.md, "Weighting on the second core").
+PIPE_SAMPLES = 4096
 
 
 # ----------------------------------------------------------------------------- kernels
@@ -140,24 +148,6 @@ N_IST = 4
 # vectoriser packs the four lanes, without the runtime alias checks and scalar remainders
 # of a loop over npad. Per lane the operations and their order are those of the loops they
 # replace (bit for bit the same values).
-@njit_inline
-def _tiny1(z):  # pragma: no cover - compiled
-    """z, or +0.0 where |z| < TINY, without a branch: (|z| >= TINY) z + 0.0 is z itself for
-    every other z (inf and NaN included) and +0.0 (never -0.0) for the flushed ones: the
-    value ``if abs(z) < TINY: z = 0.0`` gives."""
-    return (abs(z) >= TINY) * z + 0.0
-
-
-@njit_inline
-def flush_tiny(z):  # pragma: no cover - compiled
-    """z[i] = 0.0 where |z[i]| < TINY (``z`` 1-D), branch-free (:func:`_tiny1`): stored
-    unconditionally, so a vectorised loop needs no masked stores (``vmaskmovpd``,
-    microcoded on AMD Zen 3), and the inlined helper holds no ``if``, so it leaves no
-    reference count in the loop (module step, "Why the step was slow")."""
-    for i in range(z.shape[0]):
-        z[i] = _tiny1(z[i])
-
-
 @njit_inline
 def _section1(xc, z1, z2, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
     """One second-order section, direct form II transposed as ``scipy.signal.sosfilt``:
@@ -754,8 +744,15 @@ class FusedStream:
         sample_rate_hz: float | None = None,
         contact: ContactHook | None = None,
         record_acceleration: bool = False,
+        defer_weighting: bool | None = None,
     ) -> None:
         self.system = as_system(model_or_system)
+        self.defer_weighting = defer_weighting
+        self._deferred: bool | None = None  # decided by the first chunk
+        self._pass: tuple[np.ndarray, ...] | None = None
+        self._bufs: list[np.ndarray] = []
+        self._next_buf = 0
+        self._jobs = [0, 0]  # weighting passes submitted, finished
         self.contact = contact
         self.contact_state = None
         self.record_acceleration = bool(record_acceleration)
@@ -784,10 +781,19 @@ class FusedStream:
         self._next_time: float | None = None
         self.n_samples = 0
 
-    def advance(self, chunk: WheelInputs) -> np.ndarray | None:
+    def advance(self, chunk: WheelInputs, background=None) -> np.ndarray | None:
         """Integrate over ``chunk`` and add its samples to the reductions; returns the
-        chunk's acceleration (n_chunk, n) with ``record_acceleration``, else None."""
+        chunk's acceleration (n_chunk, n) with ``record_acceleration``, else None.
+
+        ``background``: a :class:`wheelvib.analysis.streaming.Background` in which the
+        weighting and its metrics of the chunk run (:attr:`deferred`, decided by the
+        first chunk: pieces of :data:`PIPE_SAMPLES`, :func:`wheelvib.analysis.weigh_pass.
+        weigh_rows` submitted there while the step goes on); call its ``finish()`` before
+        :meth:`accumulators` or :meth:`result`.
+        """
         check_chunk(chunk, self.system, self.dt_s, self._next_time)
+        if self._deferred is None:
+            self._deferred = self._decide_deferral(background)
         if not NUMBA_AVAILABLE:  # the same loop, interpreted: correct but very slow
             warn_fallback()
         Y = np.ascontiguousarray(chunk.displacement_m, dtype=float)
@@ -812,21 +818,99 @@ class FusedStream:
         A = np.empty((Y.shape[0], n) if self.record_acceleration else (0, n))
         cs = self.contact_state
         el = (hook.el_int, hook.el_num, hook.McT, hook.D) if hook is not None else _NO_ELEMENTS
-        _fused_core(
-            *self._maps, self._coef, Y, Yd, start, *self._state,
-            self._sos, self._zf, self._ring, self._acc, self._ist, stat_from,
-            A, *el, cs.active, cs.g, cs.w, cs.stats, cs.prev, cs.diag,
-        )  # fmt: skip
+        tail = (*el, cs.active, cs.g, cs.w, cs.stats, cs.prev, cs.diag)
+        if self._deferred:
+            self._advance_deferred(Y, Yd, start, stat_from, tail, background)
+        else:
+            _fused_core(
+                *self._maps, self._coef, Y, Yd, start, *self._state,
+                self._sos, self._zf, self._ring, self._acc, self._ist, stat_from, A, *tail,
+            )  # fmt: skip
         check_state(self._state, self.kernel)
         self._next_time = float(t[-1]) + self.dt_s
         self.n_samples += Y.shape[0]
         return A if self.record_acceleration else None
 
+    @property
+    def deferred(self) -> bool:
+        """Whether the weighting runs out of the step loop (:func:`wheelvib.analysis.
+        weigh_pass.weigh_rows`; False until the first chunk)."""
+        return bool(self._deferred)
+
+    def _decide_deferral(self, background) -> bool:
+        """Deferred when asked (``defer_weighting=True``), or by default when a
+        ``background`` that runs threads is given; never without a weighting or with
+        ``record_acceleration`` (a spectra ride weights in the kernel, its Welch pass takes
+        the second core)."""
+        if self._sos.shape[0] == 0 or self.record_acceleration:
+            return False
+        if self.defer_weighting is not None:
+            return bool(self.defer_weighting)
+        return background is not None and bool(getattr(background, "overlap", False))
+
+    def _advance_deferred(self, Y, Yd, start, stat_from, tail, background) -> None:
+        """The step (and the statistics of x and a, the TINY flush, the contact hook) by
+        :func:`_fused_core` without sections, which writes each sample's output
+        acceleration of every lane into a pooled buffer; each piece of :data:`PIPE_SAMPLES`
+        rows is then weighted by :func:`~wheelvib.analysis.weigh_pass.weigh_rows`, in
+        ``background`` (in order) or here. The pool holds ``backlog + 2`` buffers used in
+        turn: when ``submit`` returns at most ``backlog`` passes wait and one runs, so the
+        next buffer is free."""
+        npad = self.kernel.npad
+        if self._pass is None:
+            self._pass = new_weigh_state(
+                npad, self._sos.shape[0], self.window, int(self._ist[I_BLOCK])
+            )
+            self._nosec = (np.zeros((0, 6)), np.zeros((0, 2, npad)), np.zeros((1, npad)))
+        threads = background is not None and bool(getattr(background, "overlap", False))
+        n_bufs = int(getattr(background, "backlog", 1)) + 2 if threads else 1
+        rows = min(PIPE_SAMPLES, Y.shape[0])
+        if len(self._bufs) != n_bufs or self._bufs[0].shape[0] < rows:
+            self._bufs = [np.empty((rows, npad)) for _ in range(n_bufs)]
+            self._next_buf = 0
+        for k0 in range(0, Y.shape[0], PIPE_SAMPLES):
+            k1 = min(k0 + PIPE_SAMPLES, Y.shape[0])
+            buf = self._bufs[self._next_buf]
+            self._next_buf = (self._next_buf + 1) % n_bufs
+            _fused_core(
+                *self._maps, self._coef, Y[k0:k1], Yd[k0:k1], start if k0 == 0 else 0,
+                *self._state, *self._nosec, self._acc, self._ist, max(stat_from - k0, 0),
+                buf[: k1 - k0], *tail,
+            )  # fmt: skip
+            self._jobs[0] += 1
+            if threads:
+                background.submit(self._weigh, buf, k1 - k0)
+            else:
+                self._weigh(buf, k1 - k0)
+
+    def _weigh(self, buf: np.ndarray, nrows: int) -> None:
+        """The deferred weighting pass of one buffered piece (any thread, in order)."""
+        weigh_rows(buf, nrows, self._sos, *self._pass)
+        self._jobs[1] += 1
+
+    def _merged_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """(acc, ist) of the run: with deferred weighting the kernel's rows of x and a and
+        the pass's weighted rows and counts in the fused layout."""
+        if not self._deferred or self._pass is None:
+            return self._acc, self._ist
+        if self._jobs[0] != self._jobs[1]:
+            raise RuntimeError(
+                f"{self._jobs[0] - self._jobs[1]} weighting passes still run: call the "
+                "Background's finish() before reading the results"
+            )
+        _, _, _, wa, wist = self._pass
+        acc = self._acc.copy()
+        for row, vrow in ((W_SUM2, V_T2), (B_W_SUM2, V_B2), (W_SUM4, V_T4), (B_W_SUM4, V_B4),
+                          (W_PEAK, V_PK), (W_WIN, V_WIN), (W_WINMAX, V_MAX)):  # fmt: skip
+            acc[row] = wa[vrow]
+        ist = self._ist.copy()
+        ist[I_POS], ist[I_SEEN] = wist[I_POS], wist[I_SEEN]
+        return acc, ist
+
     def accumulators(self) -> FusedAccumulators:
         """The raw reductions so far (block sums included)."""
-        return accumulators_from_state(
-            self._acc, self._ist, self.system.n_bodies, self.n_samples, self.window
-        )
+        acc, ist = self._merged_state()
+        return accumulators_from_state(acc, ist, self.system.n_bodies, self.n_samples, self.window)
 
     def result(self, warnings: Sequence[str] = ()) -> FusedSummary:
         """The :class:`FusedSummary` of the samples advanced so far.

@@ -245,7 +245,8 @@ class Background:
 
     def __init__(self, overlap: bool | None = None, backlog: int = 2) -> None:
         self.overlap = resolve_overlap(overlap)
-        self._worker = _Worker(self._work, "wheelvib-background", max(1, int(backlog)))
+        self.backlog = max(1, int(backlog))
+        self._worker = _Worker(self._work, "wheelvib-background", self.backlog)
         self._error: BaseException | None = None
 
     def _work(self) -> None:
@@ -664,11 +665,16 @@ def drive_chunks(
     """The chunk loop of :func:`simulate_stream` and
     :func:`wheelvib.analysis.contact.simulate_contact_stream`: ``begin(dt_s)`` makes the
     stream at the first chunk, every chunk is advanced and handed to the consumers (the
-    reference path: its outputs; the fused path, ``plan`` given: :func:`fused_update`, in
-    the :class:`Background` thread when ``overlap`` and the plan streams spectra), then
-    ``progress(done_samples, 0)``. Returns the stream; refuses an empty ``chunks``."""
+    reference path: its outputs; the fused path, ``plan`` given: :func:`fused_update`),
+    then ``progress(done_samples, 0)``. With ``overlap`` on, a :class:`Background` thread
+    takes, on the fused path, the Welch segments of a plan that streams spectra (the
+    weighting stays in the kernel), else the weighting and its metrics
+    (:class:`~wheelvib.analysis.fused.FusedStream` ``advance(chunk, background)``: the
+    deferred pass of :mod:`wheelvib.analysis.weigh_pass`). Returns the stream; refuses an
+    empty ``chunks``."""
     run = None
-    with Background(overlap if plan is not None and plan.acceleration else False) as side:
+    threads = plan is not None and (plan.acceleration or plan.weighting is not None)
+    with Background(overlap if threads else False) as side:
         for chunk in chunks:
             if run is None:
                 run = begin(chunk.dt_s)
@@ -676,8 +682,10 @@ def drive_chunks(
                 X, V, A = run.advance(chunk)
                 for c in consumers.values():
                     c.update(chunk.time_s, X, V, A)
-            else:
+            elif plan.acceleration:
                 side.submit(fused_update, consumers, chunk, run.advance(chunk))
+            else:
+                run.advance(chunk, side)
             if progress is not None:
                 progress(run.n_samples, 0)
     if run is None:

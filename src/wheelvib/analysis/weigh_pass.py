@@ -1,0 +1,390 @@
+"""The ISO 2631-1 weighting and its metrics over a buffered block of output accelerations,
+out of the step loop: the second stage of a streamed ride on two cores (task ``wkt``).
+
+:func:`wheelvib.analysis.fused._fused_core` weights and reduces every sample right after its
+step, through state arrays in memory. :class:`wheelvib.analysis.fused.FusedStream` with
+``defer_weighting`` runs it without the weighting (the step, the contact hook, the peak and
+r.m.s. of x and a, the TINY flush of x, v, a, r: all unchanged) and has it write the output
+acceleration of every lane and sample into a buffer (n, npad); :func:`weigh_rows` then runs,
+over time, the weighting and its metrics on that buffer, in blocks of :data:`DEFER` samples,
+sixteen lanes at a time, the filter states, the block sums, the peaks and the window sum held
+in local scalars across a block:
+
+* the weighting sections, one section over the block at a time, sixteen lanes together so
+  that four independent recursions overlap (:func:`weigh_block`, in place in the buffer);
+* a_w^2, a_w^4, peak |a_w|, the running window sum and its maximum (:func:`moments_block`).
+
+Per lane the operations and their order are exactly those of the per-sample loop they
+replace (sample after sample, the sections in order, the window's fresh sum every m samples
+at the same sample, the :data:`TINY` flush of the filter states and the
+:data:`FLUSH_SAMPLES` block sums at the same sample counts; the a_w^4 sum's multiply-add
+fused as the per-sample loop's compiler fuses it, :func:`fma`), so every result is bit for
+bit the fused kernel's (tests/analysis/test_fused_deferred.py). The lanes are independent,
+so running them over time instead of sample by sample changes no value. Written first on
+branch ``wk`` (deferred weighting inside the step loop: bit for bit, not faster in one
+thread, docs/performance.md "Deferred weighting"); here the pass runs on the second core
+(:class:`wheelvib.analysis.streaming.Background`) while the step advances the next block.
+
+The TINY flush (:func:`flush_tiny`) is defined here once, for this pass and the fused and
+batch kernels.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wheelvib.jit import NUMBA_AVAILABLE, njit_contract, njit_inline
+
+if NUMBA_AVAILABLE:  # pragma: no cover - exercised by the environment, not by a test
+    from llvmlite import ir as _llvm_ir
+    from numba.core import types as _types
+    from numba.extending import intrinsic as _intrinsic
+
+__all__ = [
+    "DEFER",
+    "FLUSH_SAMPLES",
+    "N_WA",
+    "TINY",
+    "TINY_EVERY",
+    "flush_tiny",
+    "new_weigh_state",
+    "weigh_rows",
+]
+
+#: Samples summed into the block accumulators before they are added to the totals.
+FLUSH_SAMPLES = 1024
+#: State values (x, v, a, r, filter states) below this magnitude are set to zero every
+#: TINY_EVERY samples. A response that decays on a flat stretch of road would otherwise
+#: sink into subnormal numbers (below 2.2e-308), whose arithmetic is ~100x slower; 1e-60
+#: keeps every square and fourth power of the reductions normal (1e-240), and changes the
+#: metrics by nothing representable (a change of at most 1e-60 in a state of a stable
+#: linear system). Not a physical threshold: 1e-60 (SI units) is far below any resolution.
+TINY = 1e-60
+TINY_EVERY = 16  # a power of two dividing FLUSH_SAMPLES
+#: Rows of a chunk weighted together by :func:`weigh_rows` (16 lanes: 8 kB, L1-resident).
+DEFER = 64
+
+# rows of the weighted accumulators wa (N_WA, npad): block and total sums of a_w^2 and
+# a_w^4, peak |a_w|, the running window sum and its maximum
+V_B2, V_B4, V_T2, V_T4, V_PK, V_WIN, V_MAX = 0, 1, 2, 3, 4, 5, 6
+N_WA = 7
+# entries of the pass's integer state (N_IST,): ring position, samples weighted, (unused),
+# samples since the last block-sum flush (the indices of the fused kernel's ``ist``)
+I_POS, I_SEEN, I_STAT, I_BLOCK = 0, 1, 2, 3
+N_IST = 4
+
+
+# ----------------------------------------------------------------------------- scalars
+if NUMBA_AVAILABLE:  # pragma: no cover - compiled
+
+    @_intrinsic
+    def _fma_intrinsic(typingctx, a, b, c):
+        """llvm.fma.f64: a b + c rounded once."""
+        sig = _types.float64(_types.float64, _types.float64, _types.float64)
+
+        def codegen(context, builder, signature, args):
+            d = _llvm_ir.DoubleType()
+            fn = builder.module.declare_intrinsic(
+                "llvm.fma", [d], _llvm_ir.FunctionType(d, [d, d, d])
+            )
+            return builder.call(fn, args)
+
+        return sig, codegen
+
+    @njit_inline
+    def fma(a, b, c):
+        """a b + c with one rounding, always (the "contract" flag lets LLVM fuse a
+        multiply-add only where its instruction selection sees the pattern, which
+        depends on the shape of the code around it: the a_w^4 sum, fused in the
+        per-sample loops, was not in one lane of the block loop)."""
+        return _fma_intrinsic(a, b, c)
+
+else:
+
+    def fma(a, b, c):
+        """a b + c (the interpreted fallback rounds twice)."""
+        return a * b + c
+
+
+@njit_inline
+def _tiny1(z):  # pragma: no cover - compiled
+    """z, or +0.0 where |z| < TINY, without a branch: (|z| >= TINY) z + 0.0 is z itself for
+    every other z (NaN and inf included) and +0.0 (not -0.0) for the flushed ones, exactly
+    the value the ``if abs(z) < TINY: z = 0.0`` it replaces gives."""
+    return (abs(z) >= TINY) * z + 0.0
+
+
+@njit_inline
+def flush_tiny(z):  # pragma: no cover - compiled
+    """z[i] = 0.0 where |z[i]| < TINY (1-D ``z``), branch-free (:func:`_tiny1`)."""
+    for i in range(z.shape[0]):
+        z[i] = _tiny1(z[i])
+
+
+@njit_inline
+def _tiny4(p):  # pragma: no cover - compiled
+    return _tiny1(p[0]), _tiny1(p[1]), _tiny1(p[2]), _tiny1(p[3])
+
+
+@njit_inline
+def _get4(A, j, i):  # pragma: no cover - compiled
+    return A[j, i], A[j, i + 1], A[j, i + 2], A[j, i + 3]
+
+
+@njit_inline
+def _put4(A, j, i, t):  # pragma: no cover - compiled
+    A[j, i], A[j, i + 1], A[j, i + 2], A[j, i + 3] = t[0], t[1], t[2], t[3]
+
+
+@njit_inline
+def _add4(s, t):  # pragma: no cover - compiled
+    return s[0] + t[0], s[1] + t[1], s[2] + t[2], s[3] + t[3]
+
+
+@njit_inline
+def _max4(s, t):  # pragma: no cover - compiled
+    """Lane-wise maximum, np.maximum (a select, stored unconditionally: the builtin max is
+    a branch that leads LLVM to masked stores)."""
+    return (
+        np.maximum(s[0], t[0]),
+        np.maximum(s[1], t[1]),
+        np.maximum(s[2], t[2]),
+        np.maximum(s[3], t[3]),
+    )
+
+
+@njit_inline
+def _section1(xc, z1, z2, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
+    """One second-order section, direct form II transposed as ``scipy.signal.sosfilt``:
+    (y, new z1, new z2) of input xc and state (z1, z2)."""
+    y = b0 * xc + z1
+    return y, b1 * xc - a1 * y + z2, b2 * xc - a2 * y
+
+
+@njit_inline
+def _section4(x, p, q, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
+    """:func:`_section1` of four lanes: (y, z1, z2) as three 4-tuples."""
+    y0, p0, q0 = _section1(x[0], p[0], q[0], b0, b1, b2, a1, a2)
+    y1, p1, q1 = _section1(x[1], p[1], q[1], b0, b1, b2, a1, a2)
+    y2, p2, q2 = _section1(x[2], p[2], q[2], b0, b1, b2, a1, a2)
+    y3, p3, q3 = _section1(x[3], p[3], q[3], b0, b1, b2, a1, a2)
+    return (y0, y1, y2, y3), (p0, p1, p2, p3), (q0, q1, q2, q3)
+
+
+@njit_inline
+def _moments1(y, b2, b4, pk, win, old):  # pragma: no cover - compiled
+    """a_w^2 and a_w^4 block sums, peak |a_w| and the running window sum (with the square
+    ``old`` leaving the window) after the weighted value y; also returns y^2."""
+    sq = y * y
+    return b2 + sq, fma(sq, sq, b4), np.maximum(pk, abs(y)), win + (sq - old), sq
+
+
+# ----------------------------------------------------------------------------- block passes
+@njit_inline
+def _sections16(ybuf, j0, j1, i, p, q, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
+    """One section over samples j0 .. j1 - 1 of lanes i .. i + 15 in place (states ``p``,
+    ``q``: four 4-tuples each), without a branch."""
+    p0, p1, p2, p3 = p
+    q0, q1, q2, q3 = q
+    for j in range(j0, j1):
+        y0, p0, q0 = _section4(_get4(ybuf, j, i), p0, q0, b0, b1, b2, a1, a2)
+        y1, p1, q1 = _section4(_get4(ybuf, j, i + 4), p1, q1, b0, b1, b2, a1, a2)
+        y2, p2, q2 = _section4(_get4(ybuf, j, i + 8), p2, q2, b0, b1, b2, a1, a2)
+        y3, p3, q3 = _section4(_get4(ybuf, j, i + 12), p3, q3, b0, b1, b2, a1, a2)
+        _put4(ybuf, j, i, y0)
+        _put4(ybuf, j, i + 4, y1)
+        _put4(ybuf, j, i + 8, y2)
+        _put4(ybuf, j, i + 12, y3)
+    return (p0, p1, p2, p3), (q0, q1, q2, q3)
+
+
+@njit_inline
+def _sections4(ybuf, j0, j1, i, p0, q0, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
+    """:func:`_sections16` for the four lanes i .. i + 3."""
+    for j in range(j0, j1):
+        y0, p0, q0 = _section4(_get4(ybuf, j, i), p0, q0, b0, b1, b2, a1, a2)
+        _put4(ybuf, j, i, y0)
+    return p0, q0
+
+
+@njit_inline
+def weigh_block(ybuf, nb, cnt0, sos, z1, z2):  # pragma: no cover - compiled
+    """The weighting sections (``sos`` (n_sec, 6)) over the buffered samples, in place in
+    ``ybuf`` (DEFER, Lw): one section at a time over the block, sixteen lanes together
+    (four independent recursions in flight), then the remaining groups of four; the states
+    ``z1``, ``z2`` (n_sec, Lw) held in locals and set to zero below TINY after every sample
+    whose count (``cnt0`` + j + 1) is a multiple of TINY_EVERY, as the per-sample loop did
+    (the block is run in stretches ending at those samples)."""
+    lw = ybuf.shape[1]
+    for s in range(sos.shape[0]):
+        b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
+        i = 0
+        while i + 16 <= lw:
+            p = (_get4(z1, s, i), _get4(z1, s, i + 4), _get4(z1, s, i + 8), _get4(z1, s, i + 12))
+            q = (_get4(z2, s, i), _get4(z2, s, i + 4), _get4(z2, s, i + 8), _get4(z2, s, i + 12))
+            j = 0
+            while j < nb:
+                e = min(nb, j + TINY_EVERY - ((cnt0 + j) & (TINY_EVERY - 1)))
+                p, q = _sections16(ybuf, j, e, i, p, q, b0, b1, b2, a1, a2)
+                if ((cnt0 + e) & (TINY_EVERY - 1)) == 0:
+                    p = (_tiny4(p[0]), _tiny4(p[1]), _tiny4(p[2]), _tiny4(p[3]))
+                    q = (_tiny4(q[0]), _tiny4(q[1]), _tiny4(q[2]), _tiny4(q[3]))
+                j = e
+            for h in range(4):
+                _put4(z1, s, i + 4 * h, p[h])
+                _put4(z2, s, i + 4 * h, q[h])
+            i += 16
+        while i < lw:
+            p0 = _get4(z1, s, i)
+            q0 = _get4(z2, s, i)
+            j = 0
+            while j < nb:
+                e = min(nb, j + TINY_EVERY - ((cnt0 + j) & (TINY_EVERY - 1)))
+                p0, q0 = _sections4(ybuf, j, e, i, p0, q0, b0, b1, b2, a1, a2)
+                if ((cnt0 + e) & (TINY_EVERY - 1)) == 0:
+                    p0 = _tiny4(p0)
+                    q0 = _tiny4(q0)
+                j = e
+            _put4(z1, s, i, p0)
+            _put4(z2, s, i, q0)
+            i += 4
+
+
+@njit_inline
+def _moments_run(ybuf, ring, j0, j1, pos, i, b2, b4, pk, win, mx, domax):  # pragma: no cover
+    """:func:`_moments1` of lanes i .. i + 3 over samples j0 .. j1 - 1 (ring rows pos ..,
+    no wrap inside), and with ``domax`` the window maximum after each: two loops without
+    a branch."""
+    if domax:
+        for j in range(j0, j1):
+            r = pos + (j - j0)
+            y = _get4(ybuf, j, i)
+            old = _get4(ring, r, i)
+            c0 = _moments1(y[0], b2[0], b4[0], pk[0], win[0], old[0])
+            c1 = _moments1(y[1], b2[1], b4[1], pk[1], win[1], old[1])
+            c2 = _moments1(y[2], b2[2], b4[2], pk[2], win[2], old[2])
+            c3 = _moments1(y[3], b2[3], b4[3], pk[3], win[3], old[3])
+            b2 = (c0[0], c1[0], c2[0], c3[0])
+            b4 = (c0[1], c1[1], c2[1], c3[1])
+            pk = (c0[2], c1[2], c2[2], c3[2])
+            win = (c0[3], c1[3], c2[3], c3[3])
+            _put4(ring, r, i, (c0[4], c1[4], c2[4], c3[4]))
+            mx = _max4(mx, win)
+    else:
+        for j in range(j0, j1):
+            r = pos + (j - j0)
+            y = _get4(ybuf, j, i)
+            old = _get4(ring, r, i)
+            c0 = _moments1(y[0], b2[0], b4[0], pk[0], win[0], old[0])
+            c1 = _moments1(y[1], b2[1], b4[1], pk[1], win[1], old[1])
+            c2 = _moments1(y[2], b2[2], b4[2], pk[2], win[2], old[2])
+            c3 = _moments1(y[3], b2[3], b4[3], pk[3], win[3], old[3])
+            b2 = (c0[0], c1[0], c2[0], c3[0])
+            b4 = (c0[1], c1[1], c2[1], c3[1])
+            pk = (c0[2], c1[2], c2[2], c3[2])
+            win = (c0[3], c1[3], c2[3], c3[3])
+            _put4(ring, r, i, (c0[4], c1[4], c2[4], c3[4]))
+    return b2, b4, pk, win, mx
+
+
+@njit_inline
+def moments_block(ybuf, nb, jf, pos0, seen0, ring, wa):  # pragma: no cover - compiled
+    """a_w^2, a_w^4 block sums, peak |a_w|, the running window sum (the squares in
+    ``ring`` (m, Lw) at row ``pos``, a fresh sum of the ring every time it wraps) and, once
+    ``seen`` >= m samples, its maximum, four lanes at a time over the buffered samples;
+    after sample ``jf`` the block sums go to the totals. The block runs in stretches that
+    end where the ring wraps, where the maximum starts and after sample ``jf``."""
+    m = ring.shape[0]
+    for i in range(0, wa.shape[1], 4):
+        b2 = _get4(wa, V_B2, i)
+        b4 = _get4(wa, V_B4, i)
+        pk = _get4(wa, V_PK, i)
+        win = _get4(wa, V_WIN, i)
+        mx = _get4(wa, V_MAX, i)
+        pos = pos0
+        seen = seen0
+        j = 0
+        while j < nb:
+            e = min(nb, j + m - pos)  # the ring wraps after sample e - 1
+            if jf >= j:
+                e = min(e, jf + 1)
+            domax = seen + 1 >= m
+            if not domax:
+                e = min(e, j + m - 1 - seen)  # samples before the first whole window
+            wrap = pos + (e - j) == m
+            # the sample at which the ring wraps takes its maximum after the fresh sum
+            ew = e - 1 if wrap else e
+            b2, b4, pk, win, mx = _moments_run(
+                ybuf, ring, j, ew, pos, i, b2, b4, pk, win, mx, domax
+            )
+            if wrap:
+                b2, b4, pk, win, mx = _moments_run(
+                    ybuf, ring, ew, e, pos + (ew - j), i, b2, b4, pk, win, mx, False
+                )
+                # a fresh sum of the window every m samples: no drift of the running update
+                w0 = w1 = w2 = w3 = 0.0
+                for r in range(m):
+                    w0 += ring[r, i]
+                    w1 += ring[r, i + 1]
+                    w2 += ring[r, i + 2]
+                    w3 += ring[r, i + 3]
+                win = (w0, w1, w2, w3)
+                if domax:
+                    mx = _max4(mx, win)
+            pos += e - j
+            seen += e - j
+            if pos == m:
+                pos = 0
+            if e - 1 == jf:
+                _put4(wa, V_T2, i, _add4(_get4(wa, V_T2, i), b2))
+                _put4(wa, V_T4, i, _add4(_get4(wa, V_T4, i), b4))
+                b2 = (0.0, 0.0, 0.0, 0.0)
+                b4 = (0.0, 0.0, 0.0, 0.0)
+            j = e
+        _put4(wa, V_B2, i, b2)
+        _put4(wa, V_B4, i, b4)
+        _put4(wa, V_PK, i, pk)
+        _put4(wa, V_WIN, i, win)
+        _put4(wa, V_MAX, i, mx)
+
+
+def weigh_rows(A, nrows, sos, z1, z2, ring, wa, ist):  # pragma: no cover - compiled
+    """Weight rows 0 .. ``nrows`` - 1 of ``A`` (n, npad) (in place: they hold a_w
+    afterwards) and add them to the metrics: the sections ``sos`` (n_sec >= 1, 6) with
+    states ``z1``, ``z2`` (n_sec, npad), the squares of the last window in ``ring`` (m,
+    npad), the accumulators ``wa`` (:data:`N_WA`, npad) and the counts ``ist``
+    (:data:`N_IST`,: I_POS, I_SEEN, I_BLOCK) updated, blocks of :data:`DEFER` rows."""
+    m = ring.shape[0]
+    j0 = 0
+    while j0 < nrows:
+        nb = min(DEFER, nrows - j0)
+        blk = A[j0 : j0 + nb]
+        cnt0 = ist[I_BLOCK]
+        jf = FLUSH_SAMPLES - 1 - cnt0  # the row after which the block sums are flushed
+        if jf >= nb:
+            jf = -1
+        weigh_block(blk, nb, cnt0, sos, z1, z2)
+        moments_block(blk, nb, jf, ist[I_POS], ist[I_SEEN], ring, wa)
+        ist[I_POS] = (ist[I_POS] + nb) % m
+        ist[I_SEEN] += nb
+        cnt = cnt0 + nb
+        if cnt >= FLUSH_SAMPLES:
+            cnt -= FLUSH_SAMPLES
+        ist[I_BLOCK] = cnt
+        j0 += nb
+
+
+weigh_rows = njit_contract(weigh_rows)
+
+
+def new_weigh_state(npad: int, n_sections: int, window: int, block: int = 0):
+    """Zeroed (z1, z2, ring, wa, ist) of :func:`weigh_rows` (``block``: the samples since
+    the last block-sum flush, the fused kernel's ``ist[I_BLOCK]`` at the start)."""
+    z1 = np.zeros((n_sections, npad))
+    z2 = np.zeros((n_sections, npad))
+    ring = np.zeros((window, npad))
+    wa = np.zeros((N_WA, npad))
+    wa[V_MAX] = -np.inf
+    ist = np.zeros(N_IST, dtype=np.int64)
+    ist[I_BLOCK] = block
+    return z1, z2, ring, wa, ist
