@@ -9,7 +9,7 @@ import threading
 import numpy as np
 import pytest
 
-from wheelvib.analysis import fused, streaming
+from wheelvib.analysis import streaming
 from wheelvib.analysis.contact import ContactStream
 from wheelvib.analysis.fused import FusedStream
 from wheelvib.analysis.streaming import Background, FusionPlan
@@ -142,4 +142,30 @@ def test_drive_chunks_defers_only_with_threads_and_without_spectra(paper_system,
         chunks = split_inputs(records["sine"], 3000)
         run = streaming.drive_chunks(chunks, begin, plan, cons, overlap, None)
         assert run.deferred is deferred
+    assert not _ours()
+
+
+def test_a_thread_that_falls_behind_hands_the_passes_back(paper_system, records, monkeypatch):
+    """The thread's core taken by other jobs (here: each pass starts 20 ms late): once the
+    step has waited for it longer than its passes took, the rest of the run weights in the
+    step's thread, with the same numbers."""
+    import time
+
+    ref, _ = _run(paper_system, records["sine"], 1000, "fused")
+    weigh = FusedStream._weigh
+    where = []
+
+    def late(self, buf, nrows):
+        where.append(threading.current_thread().name)
+        time.sleep(0.02)
+        weigh(self, buf, nrows)
+
+    monkeypatch.setattr(FusedStream, "_weigh", late)
+    stream = FusedStream(paper_system, 1e-3, defer_weighting=True)
+    with Background(overlap=True) as side:
+        for c in split_inputs(records["sine"], 1000):
+            stream.advance(c, side)
+    assert stream._threads_off
+    assert where[0] == "wheelvib-background" and where[-1] == threading.main_thread().name
+    _assert_same(stream.accumulators(), ref)
     assert not _ours()

@@ -100,25 +100,33 @@ def test_default_overlap_switch(monkeypatch):
     assert streaming.resolve_overlap(False) is False
 
 
-@pytest.mark.parametrize("contact", [None, "unilateral"])
-def test_overlapped_ride_equals_the_serial_ride_bit_for_bit(paper_model, contact):
+@pytest.mark.parametrize(
+    ("contact", "spectra"),
+    [(None, True), ("unilateral", True), (None, False), ("unilateral", False)],
+)
+def test_overlapped_ride_equals_the_serial_ride_bit_for_bit(paper_model, contact, spectra):
     """Threads change where the work runs, not the arithmetic: metrics, spectra and contact
-    statistics are equal arrays with and without them (12 chunks)."""
+    statistics are equal arrays with and without them (12 chunks; with spectra the Welch
+    pass runs in the thread, without them the weighting and its metrics)."""
     from wheelvib.ride import ride
 
     def run(overlap):
         return ride(paper_model, "sine:f=2", 1.0, 12.0, dt_s=1e-3, summary_only=True,
-                    chunk_samples=1000, spectra=True, contact=contact, overlap=overlap)  # fmt: skip
+                    chunk_samples=1000, spectra=spectra, contact=contact,
+                    overlap=overlap)  # fmt: skip
 
     a, b = run(False), run(True)
     assert not _ours()
-    np.testing.assert_array_equal(a.psd[0], b.psd[0])
-    np.testing.assert_array_equal(a.psd[1], b.psd[1])
+    if spectra:
+        np.testing.assert_array_equal(a.psd[0], b.psd[0])
+        np.testing.assert_array_equal(a.psd[1], b.psd[1])
     assert a.to_dict() == b.to_dict()
 
 
-def test_a_failing_progress_callback_leaves_no_thread(paper_model):
-    """The web cancels a ride by raising from its progress callback between chunks."""
+@pytest.mark.parametrize("spectra", [True, False])
+def test_a_failing_progress_callback_leaves_no_thread(paper_model, spectra):
+    """The web cancels a ride by raising from its progress callback between chunks (the
+    spectra's thread, or the weighting's)."""
     from wheelvib.ride import ride
 
     seen = []
@@ -130,7 +138,7 @@ def test_a_failing_progress_callback_leaves_no_thread(paper_model):
 
     with pytest.raises(KeyboardInterrupt):
         ride(paper_model, "sine:f=2", 1.0, 12.0, dt_s=1e-3, summary_only=True,
-             chunk_samples=1000, spectra=True, overlap=True, progress=progress)  # fmt: skip
+             chunk_samples=1000, spectra=spectra, overlap=True, progress=progress)  # fmt: skip
     assert len(seen) == 3
     assert not _ours()
 
@@ -153,4 +161,27 @@ def test_a_failing_spectra_thread_raises_its_error_in_the_ride(paper_model, monk
         ride(paper_model, "sine:f=2", 1.0, 12.0, dt_s=1e-3, summary_only=True,
              chunk_samples=1000, spectra=True, overlap=True)  # fmt: skip
     assert len(calls) == 3  # nothing after the failed call
+    assert not _ours()
+
+
+def test_a_failing_weighting_pass_raises_its_error_in_the_ride(paper_model, monkeypatch):
+    """The deferred weighting (summary ride, overlap on): the pass's own exception reaches
+    the caller, no pass runs after it, no thread is left."""
+    from wheelvib.analysis.fused import FusedStream
+    from wheelvib.ride import ride
+
+    calls = []
+    weigh = FusedStream._weigh
+
+    def failing(self, buf, nrows):
+        calls.append(nrows)
+        if len(calls) == 3:
+            raise FloatingPointError("weighting pass 3 overflowed")
+        weigh(self, buf, nrows)
+
+    monkeypatch.setattr(FusedStream, "_weigh", failing)
+    with pytest.raises(FloatingPointError, match="weighting pass 3 overflowed"):
+        ride(paper_model, "sine:f=2", 1.0, 12.0, dt_s=1e-3, summary_only=True,
+             chunk_samples=1000, overlap=True)  # fmt: skip
+    assert len(calls) == 3
     assert not _ours()

@@ -64,6 +64,7 @@ the fused kernel too.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
@@ -134,6 +135,11 @@ N_ACC = 13
 # entries of the integer state (n_ist,)
 I_POS, I_SEEN, I_STAT, I_BLOCK = 0, 1, 2, 3
 N_IST = 4
+#: Pieces after which a deferred run checks whether the weighting thread keeps up
+#: (:class:`FusedStream`: when the step has waited for it longer than its passes took, the
+#: thread's core is taken by other jobs and the rest of the run weights in the step's
+#: thread; docs/performance.md, "Weighting on the second core").
+FALLBACK_AFTER = 3
 #: Samples the step advances before its buffered accelerations are handed to the deferred
 #: weighting pass (:class:`FusedStream` ``defer_weighting``): 4096 x 16 lanes, 512 kB a
 #: buffer (docs/performance.md, "Weighting on the second core").
@@ -753,6 +759,9 @@ class FusedStream:
         self._bufs: list[np.ndarray] = []
         self._next_buf = 0
         self._jobs = [0, 0]  # weighting passes submitted, finished
+        self._waited_s = 0.0  # time the step waited in Background.submit
+        self._passed_s = 0.0  # time the passes took in the thread
+        self._threads_off = False  # the thread fell behind: the passes run here
         self.contact = contact
         self.contact_state = None
         self.record_acceleration = bool(record_acceleration)
@@ -864,6 +873,7 @@ class FusedStream:
             self._nosec = (np.zeros((0, 6)), np.zeros((0, 2, npad)), np.zeros((1, npad)))
         threads = background is not None and bool(getattr(background, "overlap", False))
         n_bufs = int(getattr(background, "backlog", 1)) + 2 if threads else 1
+        threads = threads and not self._threads_off
         rows = min(PIPE_SAMPLES, Y.shape[0])
         if len(self._bufs) != n_bufs or self._bufs[0].shape[0] < rows:
             self._bufs = [np.empty((rows, npad)) for _ in range(n_bufs)]
@@ -879,13 +889,23 @@ class FusedStream:
             )  # fmt: skip
             self._jobs[0] += 1
             if threads:
+                t0 = time.perf_counter()
                 background.submit(self._weigh, buf, k1 - k0)
+                self._waited_s += time.perf_counter() - t0
+                if self._jobs[0] > FALLBACK_AFTER and self._waited_s > self._passed_s:
+                    # the step waited longer for the thread than the thread worked: its
+                    # core is taken (other jobs); the rest of the run weights here
+                    self._threads_off = True
+                    threads = False
+                    background.finish()  # the passes already queued (raises their error)
             else:
                 self._weigh(buf, k1 - k0)
 
     def _weigh(self, buf: np.ndarray, nrows: int) -> None:
         """The deferred weighting pass of one buffered piece (any thread, in order)."""
+        t0 = time.perf_counter()
         weigh_rows(buf, nrows, self._sos, *self._pass)
+        self._passed_s += time.perf_counter() - t0
         self._jobs[1] += 1
 
     def _merged_state(self) -> tuple[np.ndarray, np.ndarray]:

@@ -349,16 +349,23 @@ def moments_block(ybuf, nb, jf, pos0, seen0, ring, wa):  # pragma: no cover - co
 
 
 def weigh_rows(A, nrows, sos, z1, z2, ring, wa, ist):  # pragma: no cover - compiled
-    """Weight rows 0 .. ``nrows`` - 1 of ``A`` (n, npad) (in place: they hold a_w
-    afterwards) and add them to the metrics: the sections ``sos`` (n_sec >= 1, 6) with
-    states ``z1``, ``z2`` (n_sec, npad), the squares of the last window in ``ring`` (m,
-    npad), the accumulators ``wa`` (:data:`N_WA`, npad) and the counts ``ist``
-    (:data:`N_IST`,: I_POS, I_SEEN, I_BLOCK) updated, blocks of :data:`DEFER` rows."""
+    """Weight rows 0 .. ``nrows`` - 1 of ``A`` (n, npad) and add them to the metrics.
+
+    ``A`` is only read: each block of :data:`DEFER` rows is copied to an L1-resident
+    buffer first, so no line of ``A`` is written on this core (the step's core, refilling
+    ``A``, would have to fetch it back). ``sos`` (n_sec >= 1, 6) the sections, ``z1``,
+    ``z2`` (n_sec, npad) their states, ``ring`` (m, npad) the squares of the last window,
+    ``wa`` (:data:`N_WA`, npad) the accumulators and ``ist`` (:data:`N_IST`,: I_POS,
+    I_SEEN, I_BLOCK) the counts, all updated in place."""
     m = ring.shape[0]
+    npad = A.shape[1]
+    blk = np.empty((DEFER, npad))
     j0 = 0
     while j0 < nrows:
         nb = min(DEFER, nrows - j0)
-        blk = A[j0 : j0 + nb]
+        for j in range(nb):
+            for i in range(npad):
+                blk[j, i] = A[j0 + j, i]
         cnt0 = ist[I_BLOCK]
         jf = FLUSH_SAMPLES - 1 - cnt0  # the row after which the block sums are flushed
         if jf >= nb:
