@@ -348,8 +348,9 @@ class RideOptions:
     events_per_day: float | None = None
     bodies: tuple[str, ...] | None = None
     spectra: bool = False
-    #: streamed route with spectra: each chunk's Welch segments in a thread beside the
-    #: kernel (None: :func:`wheelvib.analysis.streaming.default_overlap`)
+    #: streamed route: each chunk's Welch segments (with spectra) or its weighting and
+    #: metrics (without) in a thread beside the kernel (None:
+    #: :func:`wheelvib.analysis.streaming.default_overlap`)
     overlap: bool | None = None
     #: the requested duration and time step (the plan holds the resolved ones)
     duration_s: float | None = None
@@ -989,11 +990,11 @@ def ride(
         with ``overlap``; docs/performance.md, "Spectra and chunks beside the kernel").
         The in-memory route always has its spectra.
     overlap : bool, optional
-        Streamed time route (``summary_only``) with ``spectra`` over more than one chunk:
-        transform the spectra of a chunk in a thread
-        (:class:`wheelvib.analysis.streaming.Background`) while the kernel advances the
-        next, so the two share two cores: the same numbers bit for bit, less wall time (not
-        less CPU time). None (default): on with two or more CPUs, off inside worker
+        Streamed time route (``summary_only``) over more than one chunk: transform the
+        spectra of a chunk (with ``spectra``), or weight it and reduce its ISO metrics
+        (without), in a thread (:class:`wheelvib.analysis.streaming.Background`) while the
+        kernel advances the next, so the two share two cores: the same numbers bit for bit,
+        less wall time (not less CPU time). None (default): on with two or more CPUs, off inside worker
         processes and when ``WHEELVIB_OVERLAP=0``
         (:func:`wheelvib.analysis.streaming.default_overlap`); docs/rides.md.
     method, integrator : str, optional

@@ -59,6 +59,13 @@ While no contact force acts the correction leaves the step unchanged. The kernel
 write the acceleration of every sample (``Aout``), which the streamed spectra of a ride
 (:class:`wheelvib.analysis.streaming.WelchConsumer`) take, so a ride with spectra stays in
 the fused kernel too.
+
+Weighting on the second core. With ``defer_weighting`` (:class:`FusedStream`; a streamed
+ride without spectra on two cores) the kernel runs without sections and writes ``out`` of
+every lane into a buffer (``Aout``); :func:`wheelvib.analysis.weigh_pass.weigh_rows` then
+runs steps 3 and 4 over the buffer in another thread while the kernel steps the next
+piece, the same operations in the same order per lane (bit for bit; docs/performance.md,
+"Weighting on the second core (`wkt`)").
 """
 
 from __future__ import annotations
@@ -727,6 +734,15 @@ class FusedStream:
         ``advance`` returns the chunk's acceleration of every body (n_chunk, n), e.g. for
         streamed spectra (:class:`wheelvib.analysis.streaming.WelchConsumer`); otherwise
         nothing is written per sample.
+    defer_weighting : bool or None
+        Run the weighting and its metrics out of the step loop
+        (:mod:`wheelvib.analysis.weigh_pass`, over the buffered output accelerations of
+        every :data:`PIPE_SAMPLES` samples), in the ``background`` given to
+        :meth:`advance` (a second core) or in place: the same results bit for bit. None
+        (default): deferred when ``advance`` is given a ``Background`` that runs a thread;
+        never without a weighting or with ``record_acceleration``. Memory: ``backlog + 2``
+        buffers of PIPE_SAMPLES x npad doubles (2 MiB for the 13-body model with the
+        default backlog of 2), the window's ring and a 64-row block.
 
     Notes
     -----

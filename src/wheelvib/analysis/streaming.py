@@ -737,7 +737,9 @@ def simulate_stream(
         Earlier name of ``scheme`` (deprecated: warns).
     overlap : bool, optional
         On the fused path with streamed spectra, run each chunk's Welch segments
-        (:class:`WelchConsumer`) in a thread while the kernel advances the next chunk
+        (:class:`WelchConsumer`) in a thread while the kernel advances the next chunk;
+        without spectra, the weighting and its metrics
+        (:mod:`wheelvib.analysis.weigh_pass`) while the kernel steps the next piece
         (:class:`Background`: the same results bit for bit). None (default):
         :func:`default_overlap` (on with two or more CPUs, off in worker processes).
 
