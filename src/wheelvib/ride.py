@@ -994,8 +994,8 @@ def ride(
         spectra of a chunk (with ``spectra``), or weight it and reduce its ISO metrics
         (without), in a thread (:class:`wheelvib.analysis.streaming.Background`) while the
         kernel advances the next, so the two share two cores: the same numbers bit for bit,
-        less wall time (not less CPU time). None (default): on with two or more CPUs, off inside worker
-        processes and when ``WHEELVIB_OVERLAP=0``
+        less wall time (not less CPU time). None (default): on with two or more CPUs, off
+        inside worker processes and when ``WHEELVIB_OVERLAP=0``
         (:func:`wheelvib.analysis.streaming.default_overlap`); docs/rides.md.
     method, integrator : str, optional
         Earlier names of ``route`` and ``scheme`` (still accepted).
