@@ -155,10 +155,10 @@ def test_a_thread_that_falls_behind_hands_the_passes_back(paper_system, records,
     weigh = FusedStream._weigh
     where = []
 
-    def late(self, buf, nrows):
+    def late(self, *args):
         where.append(threading.current_thread().name)
         time.sleep(0.02)
-        weigh(self, buf, nrows)
+        weigh(self, *args)
 
     monkeypatch.setattr(FusedStream, "_weigh", late)
     stream = FusedStream(paper_system, 1e-3, defer_weighting=True)

@@ -173,11 +173,11 @@ def test_a_failing_weighting_pass_raises_its_error_in_the_ride(paper_model, monk
     calls = []
     weigh = FusedStream._weigh
 
-    def failing(self, buf, nrows):
+    def failing(self, buf, nrows, sf):
         calls.append(nrows)
         if len(calls) == 3:
             raise FloatingPointError("weighting pass 3 overflowed")
-        weigh(self, buf, nrows)
+        weigh(self, buf, nrows, sf)
 
     monkeypatch.setattr(FusedStream, "_weigh", failing)
     with pytest.raises(FloatingPointError, match="weighting pass 3 overflowed"):

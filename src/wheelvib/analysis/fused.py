@@ -61,9 +61,9 @@ write the acceleration of every sample (``Aout``), which the streamed spectra of
 the fused kernel too.
 
 Weighting on the second core. With ``defer_weighting`` (:class:`FusedStream`; a streamed
-ride without spectra on two cores) the kernel runs without sections and writes ``out`` of
-every lane into a buffer (``Aout``); :func:`wheelvib.analysis.weigh_pass.weigh_rows` then
-runs steps 3 and 4 over the buffer in another thread while the kernel steps the next
+ride without spectra on two cores) the kernel runs without sections and statistics and
+writes ``out`` and x of every lane into a buffer (``Aout`` of 2 npad columns);
+:func:`wheelvib.analysis.weigh_pass.weigh_rows` then runs steps 2 to 4 over the buffer in another thread while the kernel steps the next
 piece, the same operations in the same order per lane (bit for bit; docs/performance.md,
 "Weighting on the second core (`wkt`)").
 """
@@ -101,6 +101,12 @@ from wheelvib.analysis.weigh_pass import (
     FLUSH_SAMPLES,
     TINY,
     TINY_EVERY,
+    L_AB2,
+    L_APK,
+    L_AT2,
+    L_XB2,
+    L_XPK,
+    L_XT2,
     V_B2,
     V_B4,
     V_MAX,
@@ -147,9 +153,9 @@ N_IST = 4
 #: thread's core is taken by other jobs and the rest of the run weights in the step's
 #: thread; docs/performance.md, "Weighting on the second core").
 FALLBACK_AFTER = 3
-#: Samples the step advances before its buffered accelerations are handed to the deferred
-#: weighting pass (:class:`FusedStream` ``defer_weighting``): 4096 x 16 lanes, 512 kB a
-#: buffer (docs/performance.md, "Weighting on the second core").
+#: Samples the step advances before its buffered accelerations and displacements are handed
+#: to the deferred pass (:class:`FusedStream` ``defer_weighting``): 4096 x 2 x 16 lanes,
+#: 1 MiB a buffer (docs/performance.md, "Weighting on the second core").
 PIPE_SAMPLES = 4096
 
 
@@ -270,7 +276,9 @@ def _fused_core(
     ``ist`` (N_IST,) the reductions; all state arrays are updated in place.
 
     ``Aout`` (N or 0, q): the acceleration written out (r for HHT) of the first q lanes at
-    every sample (for streamed spectra); 0 rows: nothing is written per step.
+    every sample (for streamed spectra); with q > npad the displacement of the first
+    q - npad lanes after them (columns npad ..: the deferred pass,
+    :func:`wheelvib.analysis.weigh_pass.weigh_rows`); 0 rows: nothing is written per step.
 
     Contact: ``el_int`` ... ``diag`` are the packed elements, maps and
     contact state of :func:`wheelvib.analysis.contact._contact_loop` (0 elements: the
@@ -290,6 +298,8 @@ def _fused_core(
     ne = el_int.shape[0]
     wa = Aout.shape[0] > 0
     q = Aout.shape[1]
+    qa = min(q, npad)
+    qx = q - npad if q > npad else 0
     xt = np.zeros(npad)
     vt = np.zeros(npad)
     an = np.zeros(npad)
@@ -348,8 +358,10 @@ def _fused_core(
                     record_flush(kb, ebuf, stats, prev)
                     kb = 0
         if wa:
-            for i in range(q):
+            for i in range(qa):
                 Aout[k, i] = out[i]
+            for i in range(qx):  # q > npad: x after the acceleration (the deferred pass)
+                Aout[k, npad + i] = x[i]
         # ---- sample k: peak and sum of squares of x and a
         if k >= stat_from:
             for i4 in range(nq):
@@ -741,7 +753,7 @@ class FusedStream:
         :meth:`advance` (a second core) or in place: the same results bit for bit. None
         (default): deferred when ``advance`` is given a ``Background`` that runs a thread;
         never without a weighting or with ``record_acceleration``. Memory: ``backlog + 2``
-        buffers of PIPE_SAMPLES x npad doubles (2 MiB for the 13-body model with the
+        buffers of PIPE_SAMPLES x 2 npad doubles (4 MiB for the 13-body model with the
         default backlog of 2), the window's ring and a 64-row block.
 
     Notes
@@ -874,11 +886,12 @@ class FusedStream:
         return background is not None and bool(getattr(background, "overlap", False))
 
     def _advance_deferred(self, Y, Yd, start, stat_from, tail, background) -> None:
-        """The step (and the statistics of x and a, the TINY flush, the contact hook) by
-        :func:`_fused_core` without sections, which writes each sample's output
-        acceleration of every lane into a pooled buffer; each piece of :data:`PIPE_SAMPLES`
-        rows is then weighted by :func:`~wheelvib.analysis.weigh_pass.weigh_rows`, in
-        ``background`` (in order) or here. The pool holds ``backlog + 2`` buffers used in
+        """The step (and the TINY flush, the contact hook) by :func:`_fused_core` without
+        sections and statistics, which writes each sample's output acceleration and
+        displacement of every lane into a pooled buffer; each piece of :data:`PIPE_SAMPLES`
+        rows is then reduced by :func:`~wheelvib.analysis.weigh_pass.weigh_rows` (the
+        statistics of x and a, the weighting and its metrics), in ``background`` (in order)
+        or here. The pool holds ``backlog + 2`` buffers used in
         turn: when ``submit`` returns at most ``backlog`` passes wait and one runs, so the
         next buffer is free."""
         npad = self.kernel.npad
@@ -892,7 +905,7 @@ class FusedStream:
         threads = threads and not self._threads_off
         rows = min(PIPE_SAMPLES, Y.shape[0])
         if len(self._bufs) != n_bufs or self._bufs[0].shape[0] < rows:
-            self._bufs = [np.empty((rows, npad)) for _ in range(n_bufs)]
+            self._bufs = [np.empty((rows, 2 * npad)) for _ in range(n_bufs)]
             self._next_buf = 0
         for k0 in range(0, Y.shape[0], PIPE_SAMPLES):
             k1 = min(k0 + PIPE_SAMPLES, Y.shape[0])
@@ -900,13 +913,14 @@ class FusedStream:
             self._next_buf = (self._next_buf + 1) % n_bufs
             _fused_core(
                 *self._maps, self._coef, Y[k0:k1], Yd[k0:k1], start if k0 == 0 else 0,
-                *self._state, *self._nosec, self._acc, self._ist, max(stat_from - k0, 0),
-                buf[: k1 - k0], *tail,
+                *self._state, *self._nosec, self._acc, self._ist, k1 - k0, buf[: k1 - k0],
+                *tail,
             )  # fmt: skip
             self._jobs[0] += 1
+            sf = min(max(stat_from - k0, 0), k1 - k0)  # rows before stat_from
             if threads:
                 t0 = time.perf_counter()
-                background.submit(self._weigh, buf, k1 - k0)
+                background.submit(self._weigh, buf, k1 - k0, sf)
                 self._waited_s += time.perf_counter() - t0
                 if self._jobs[0] > FALLBACK_AFTER and self._waited_s > self._passed_s:
                     # the step waited longer for the thread than the thread worked: its
@@ -915,12 +929,12 @@ class FusedStream:
                     threads = False
                     background.finish()  # the passes already queued (raises their error)
             else:
-                self._weigh(buf, k1 - k0)
+                self._weigh(buf, k1 - k0, sf)
 
-    def _weigh(self, buf: np.ndarray, nrows: int) -> None:
-        """The deferred weighting pass of one buffered piece (any thread, in order)."""
+    def _weigh(self, buf: np.ndarray, nrows: int, sf: int) -> None:
+        """The deferred pass of one buffered piece (any thread, in order)."""
         t0 = time.perf_counter()
-        weigh_rows(buf, nrows, self._sos, *self._pass)
+        weigh_rows(buf, nrows, sf, self._sos, *self._pass)
         self._passed_s += time.perf_counter() - t0
         self._jobs[1] += 1
 
@@ -934,13 +948,16 @@ class FusedStream:
                 f"{self._jobs[0] - self._jobs[1]} weighting passes still run: call the "
                 "Background's finish() before reading the results"
             )
-        _, _, _, wa, wist = self._pass
+        _, _, _, la, wa, wist = self._pass
         acc = self._acc.copy()
         for row, vrow in ((W_SUM2, V_T2), (B_W_SUM2, V_B2), (W_SUM4, V_T4), (B_W_SUM4, V_B4),
                           (W_PEAK, V_PK), (W_WIN, V_WIN), (W_WINMAX, V_MAX)):  # fmt: skip
             acc[row] = wa[vrow]
+        for row, lrow in ((X_PEAK, L_XPK), (B_X_SUM2, L_XB2), (X_SUM2, L_XT2),
+                          (A_PEAK, L_APK), (B_A_SUM2, L_AB2), (A_SUM2, L_AT2)):  # fmt: skip
+            acc[row] = la[lrow]
         ist = self._ist.copy()
-        ist[I_POS], ist[I_SEEN] = wist[I_POS], wist[I_SEEN]
+        ist[I_POS], ist[I_SEEN], ist[I_STAT] = wist[I_POS], wist[I_SEEN], wist[I_STAT]
         return acc, ist
 
     def accumulators(self) -> FusedAccumulators:

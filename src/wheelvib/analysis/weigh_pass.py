@@ -3,13 +3,14 @@ out of the step loop: the second stage of a streamed ride on two cores (task ``w
 
 :func:`wheelvib.analysis.fused._fused_core` weights and reduces every sample right after its
 step, through state arrays in memory. :class:`wheelvib.analysis.fused.FusedStream` with
-``defer_weighting`` runs it without the weighting (the step, the contact hook, the peak and
-r.m.s. of x and a, the TINY flush of x, v, a, r: all unchanged) and has it write the output
-acceleration of every lane and sample into a buffer (n, npad); :func:`weigh_rows` then runs,
-over time, the weighting and its metrics on that buffer, in blocks of :data:`DEFER` samples,
+``defer_weighting`` runs it without the weighting and the statistics (the step, the contact
+hook, the TINY flush of x, v, a, r: unchanged) and has it write the output acceleration and
+the displacement of every lane and sample into a buffer (n, 2 npad); :func:`weigh_rows`
+then runs, over time, the statistics of x and a, the weighting and its metrics on that buffer, in blocks of :data:`DEFER` samples,
 sixteen lanes at a time, the filter states, the block sums, the peaks and the window sum held
 in local scalars across a block:
 
+* peak |x|, sum of x^2, peak |a|, sum of a^2 (:func:`stats_block`);
 * the weighting sections, one section over the block at a time, sixteen lanes together so
   that four independent recursions overlap (:func:`weigh_block`, in place in the buffer);
 * a_w^2, a_w^4, peak |a_w|, the running window sum and its maximum (:func:`moments_block`).
@@ -43,6 +44,7 @@ if NUMBA_AVAILABLE:  # pragma: no cover - exercised by the environment, not by a
 __all__ = [
     "DEFER",
     "FLUSH_SAMPLES",
+    "N_LA",
     "N_WA",
     "TINY",
     "TINY_EVERY",
@@ -64,12 +66,16 @@ TINY_EVERY = 16  # a power of two dividing FLUSH_SAMPLES
 #: Rows of a chunk weighted together by :func:`weigh_rows` (16 lanes: 8 kB, L1-resident).
 DEFER = 64
 
+# rows of the lane accumulators la (N_LA, npad): peak |x|, block and total sum of x^2, the
+# same of the output acceleration a
+L_XPK, L_XB2, L_XT2, L_APK, L_AB2, L_AT2 = 0, 1, 2, 3, 4, 5
+N_LA = 6
 # rows of the weighted accumulators wa (N_WA, npad): block and total sums of a_w^2 and
 # a_w^4, peak |a_w|, the running window sum and its maximum
 V_B2, V_B4, V_T2, V_T4, V_PK, V_WIN, V_MAX = 0, 1, 2, 3, 4, 5, 6
 N_WA = 7
-# entries of the pass's integer state (N_IST,): ring position, samples weighted, (unused),
-# samples since the last block-sum flush (the indices of the fused kernel's ``ist``)
+# entries of the pass's integer state (N_IST,): ring position, samples weighted, samples in
+# the statistics of x and a, samples since the last block-sum flush (the fused kernel's)
 I_POS, I_SEEN, I_STAT, I_BLOCK = 0, 1, 2, 3
 N_IST = 4
 
@@ -154,6 +160,12 @@ def _max4(s, t):  # pragma: no cover - compiled
 
 
 @njit_inline
+def _stat1(xi, yi, xp, x2, ap, a2):  # pragma: no cover - compiled
+    """Peak |x|, sum of x^2, peak |a|, sum of a^2 after the sample (x, a) = (xi, yi)."""
+    return np.maximum(xp, abs(xi)), x2 + xi * xi, np.maximum(ap, abs(yi)), a2 + yi * yi
+
+
+@njit_inline
 def _section1(xc, z1, z2, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
     """One second-order section, direct form II transposed as ``scipy.signal.sosfilt``:
     (y, new z1, new z2) of input xc and state (z1, z2)."""
@@ -180,6 +192,49 @@ def _moments1(y, b2, b4, pk, win, old):  # pragma: no cover - compiled
 
 
 # ----------------------------------------------------------------------------- block passes
+@njit_inline
+def _stats_run(xbuf, obuf, j0, j1, i, xp, x2, ap, a2):  # pragma: no cover - compiled
+    """:func:`_stat1` of lanes i .. i + 3 over the buffered samples j0 .. j1 - 1 (a loop
+    without a branch: one basic block, which the SLP vectoriser packs)."""
+    for j in range(j0, j1):
+        xs = _get4(xbuf, j, i)
+        ys = _get4(obuf, j, i)
+        c0 = _stat1(xs[0], ys[0], xp[0], x2[0], ap[0], a2[0])
+        c1 = _stat1(xs[1], ys[1], xp[1], x2[1], ap[1], a2[1])
+        c2 = _stat1(xs[2], ys[2], xp[2], x2[2], ap[2], a2[2])
+        c3 = _stat1(xs[3], ys[3], xp[3], x2[3], ap[3], a2[3])
+        xp = (c0[0], c1[0], c2[0], c3[0])
+        x2 = (c0[1], c1[1], c2[1], c3[1])
+        ap = (c0[2], c1[2], c2[2], c3[2])
+        a2 = (c0[3], c1[3], c2[3], c3[3])
+    return xp, x2, ap, a2
+
+
+@njit_inline
+def stats_block(xbuf, obuf, nb, js, jf, la):  # pragma: no cover - compiled
+    """Peak |x|, sum of x^2, peak |a|, sum of a^2 of the buffered samples js .. nb - 1 (the
+    earlier ones are before ``stat_from``), four lanes at a time, over time; after sample
+    ``jf`` (the FLUSH_SAMPLES-th sample of the flush block, -1: none in this block) the
+    block sums are added to the totals and restart at zero."""
+    e1 = jf + 1  # samples 0 .. jf before the flush (none if jf = -1)
+    for i in range(0, la.shape[1], 4):
+        xp = _get4(la, L_XPK, i)
+        x2 = _get4(la, L_XB2, i)
+        ap = _get4(la, L_APK, i)
+        a2 = _get4(la, L_AB2, i)
+        if jf >= 0:
+            xp, x2, ap, a2 = _stats_run(xbuf, obuf, min(js, e1), e1, i, xp, x2, ap, a2)
+            _put4(la, L_XT2, i, _add4(_get4(la, L_XT2, i), x2))
+            _put4(la, L_AT2, i, _add4(_get4(la, L_AT2, i), a2))
+            x2 = (0.0, 0.0, 0.0, 0.0)
+            a2 = (0.0, 0.0, 0.0, 0.0)
+        xp, x2, ap, a2 = _stats_run(xbuf, obuf, max(js, e1), nb, i, xp, x2, ap, a2)
+        _put4(la, L_XPK, i, xp)
+        _put4(la, L_XB2, i, x2)
+        _put4(la, L_APK, i, ap)
+        _put4(la, L_AB2, i, a2)
+
+
 @njit_inline
 def _sections16(ybuf, j0, j1, i, p, q, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
     """One section over samples j0 .. j1 - 1 of lanes i .. i + 15 in place (states ``p``,
@@ -348,30 +403,38 @@ def moments_block(ybuf, nb, jf, pos0, seen0, ring, wa):  # pragma: no cover - co
         _put4(wa, V_MAX, i, mx)
 
 
-def weigh_rows(A, nrows, sos, z1, z2, ring, wa, ist):  # pragma: no cover - compiled
-    """Weight rows 0 .. ``nrows`` - 1 of ``A`` (n, npad) and add them to the metrics.
+def weigh_rows(A, nrows, sf, sos, z1, z2, ring, la, wa, ist):  # pragma: no cover - compiled
+    """Reduce rows 0 .. ``nrows`` - 1 of ``A`` (n, 2 npad: the output acceleration of
+    every lane, then the displacement): peak |x|, sum of x^2, peak |a|, sum of a^2 of the
+    rows from ``sf`` on (the earlier ones are before ``stat_from``), and the weighting and
+    its metrics of every row.
 
-    ``A`` is only read: each block of :data:`DEFER` rows is copied to an L1-resident
-    buffer first, so no line of ``A`` is written on this core (the step's core, refilling
-    ``A``, would have to fetch it back). ``sos`` (n_sec >= 1, 6) the sections, ``z1``,
-    ``z2`` (n_sec, npad) their states, ``ring`` (m, npad) the squares of the last window,
-    ``wa`` (:data:`N_WA`, npad) the accumulators and ``ist`` (:data:`N_IST`,: I_POS,
-    I_SEEN, I_BLOCK) the counts, all updated in place."""
+    ``A`` is only read: each block of :data:`DEFER` rows is copied to L1-resident buffers
+    first, so no line of ``A`` is written on this core (the step's core, refilling ``A``,
+    would have to fetch it back). ``sos`` (n_sec >= 1, 6) the sections, ``z1``, ``z2``
+    (n_sec, npad) their states, ``ring`` (m, npad) the squares of the last window, ``la``
+    (:data:`N_LA`, npad) and ``wa`` (:data:`N_WA`, npad) the accumulators and ``ist``
+    (:data:`N_IST`,) the counts, all updated in place."""
     m = ring.shape[0]
-    npad = A.shape[1]
-    blk = np.empty((DEFER, npad))
+    npad = A.shape[1] // 2
+    ob = np.empty((DEFER, npad))
+    xb = np.empty((DEFER, npad))
     j0 = 0
     while j0 < nrows:
         nb = min(DEFER, nrows - j0)
         for j in range(nb):
             for i in range(npad):
-                blk[j, i] = A[j0 + j, i]
+                ob[j, i] = A[j0 + j, i]
+                xb[j, i] = A[j0 + j, npad + i]
         cnt0 = ist[I_BLOCK]
         jf = FLUSH_SAMPLES - 1 - cnt0  # the row after which the block sums are flushed
         if jf >= nb:
             jf = -1
-        weigh_block(blk, nb, cnt0, sos, z1, z2)
-        moments_block(blk, nb, jf, ist[I_POS], ist[I_SEEN], ring, wa)
+        js = min(max(sf - j0, 0), nb)
+        stats_block(xb, ob, nb, js, jf, la)
+        ist[I_STAT] += nb - js
+        weigh_block(ob, nb, cnt0, sos, z1, z2)
+        moments_block(ob, nb, jf, ist[I_POS], ist[I_SEEN], ring, wa)
         ist[I_POS] = (ist[I_POS] + nb) % m
         ist[I_SEEN] += nb
         cnt = cnt0 + nb
@@ -385,13 +448,14 @@ weigh_rows = njit_contract(weigh_rows)
 
 
 def new_weigh_state(npad: int, n_sections: int, window: int, block: int = 0):
-    """Zeroed (z1, z2, ring, wa, ist) of :func:`weigh_rows` (``block``: the samples since
-    the last block-sum flush, the fused kernel's ``ist[I_BLOCK]`` at the start)."""
+    """Zeroed (z1, z2, ring, la, wa, ist) of :func:`weigh_rows` (``block``: the samples
+    since the last block-sum flush, the fused kernel's ``ist[I_BLOCK]`` at the start)."""
     z1 = np.zeros((n_sections, npad))
     z2 = np.zeros((n_sections, npad))
     ring = np.zeros((window, npad))
+    la = np.zeros((N_LA, npad))
     wa = np.zeros((N_WA, npad))
     wa[V_MAX] = -np.inf
     ist = np.zeros(N_IST, dtype=np.int64)
     ist[I_BLOCK] = block
-    return z1, z2, ring, wa, ist
+    return z1, z2, ring, la, wa, ist
