@@ -63,8 +63,8 @@ the fused kernel too.
 Weighting on the second core. With ``defer_weighting`` (:class:`FusedStream`; a streamed
 ride without spectra on two cores) the kernel runs without sections and statistics and
 writes ``out`` and x of every lane into a buffer (``Aout`` of 2 npad columns);
-:func:`wheelvib.analysis.weigh_pass.weigh_rows` then runs steps 2 to 4 over the buffer in another thread while the kernel steps the next
-piece, the same operations in the same order per lane (bit for bit; docs/performance.md,
+:func:`wheelvib.analysis.weigh_pass.weigh_rows` then runs steps 2 to 4 over the buffer in
+another thread while the kernel steps the next piece, the same operations in the same order per lane (bit for bit; docs/performance.md,
 "Weighting on the second core (`wkt`)").
 """
 
@@ -99,14 +99,14 @@ from wheelvib.analysis.step import STEP_ALPHA, correct, finish, predict, solve
 from wheelvib.analysis.timestep import check_time_step
 from wheelvib.analysis.weigh_pass import (
     FLUSH_SAMPLES,
-    TINY,
-    TINY_EVERY,
     L_AB2,
     L_APK,
     L_AT2,
     L_XB2,
     L_XPK,
     L_XT2,
+    TINY,
+    TINY_EVERY,
     V_B2,
     V_B4,
     V_MAX,
