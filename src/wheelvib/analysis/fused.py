@@ -64,8 +64,8 @@ Weighting on the second core. With ``defer_weighting`` (:class:`FusedStream`; a 
 ride without spectra on two cores) the kernel runs without sections and statistics and
 writes ``out`` and x of every lane into a buffer (``Aout`` of 2 npad columns);
 :func:`wheelvib.analysis.weigh_pass.weigh_rows` then runs steps 2 to 4 over the buffer in
-another thread while the kernel steps the next piece, the same operations in the same order per lane (bit for bit; docs/performance.md,
-"Weighting on the second core (`wkt`)").
+another thread while the kernel steps the next piece, the same operations in the same order
+per lane (bit for bit; docs/performance.md, "Weighting on the second core (`wkt`)").
 """
 
 from __future__ import annotations

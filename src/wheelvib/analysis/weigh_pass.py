@@ -1,14 +1,15 @@
-"""The ISO 2631-1 weighting, its metrics and the statistics of x and a over a buffered block
-of a fused run's samples, out of the step loop: the second stage of a streamed ride on two cores (task ``wkt``).
+"""The ISO 2631-1 weighting, its metrics and the statistics of x and a over a buffered block of
+a fused run's samples, out of the step loop: the second stage of a streamed ride on two
+cores (task ``wkt``).
 
 :func:`wheelvib.analysis.fused._fused_core` weights and reduces every sample right after its
 step, through state arrays in memory. :class:`wheelvib.analysis.fused.FusedStream` with
 ``defer_weighting`` runs it without the weighting and the statistics (the step, the contact
 hook, the TINY flush of x, v, a, r: unchanged) and has it write the output acceleration and
-the displacement of every lane and sample into a buffer (n, 2 npad); :func:`weigh_rows`
-then runs, over time, the statistics of x and a, the weighting and its metrics on that
-buffer, in blocks of :data:`DEFER` samples, sixteen lanes at a time, the filter states, the block sums, the peaks and the window sum held
-in local scalars across a block:
+the displacement of every lane and sample into a buffer (n, 2 npad); :func:`weigh_rows` then
+runs, over time, the statistics of x and a, the weighting and its metrics on that buffer, in
+blocks of :data:`DEFER` samples, sixteen lanes at a time, the filter states, the block sums,
+the peaks and the window sum held in local scalars across a block:
 
 * peak |x|, sum of x^2, peak |a|, sum of a^2 (:func:`stats_block`);
 * the weighting sections, one section over the block at a time, sixteen lanes together so
