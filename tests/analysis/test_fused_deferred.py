@@ -9,7 +9,7 @@ import threading
 import numpy as np
 import pytest
 
-from wheelvib.analysis import streaming
+from wheelvib.analysis import fused, streaming
 from wheelvib.analysis.contact import ContactStream
 from wheelvib.analysis.fused import FusedStream
 from wheelvib.analysis.streaming import Background, FusionPlan
@@ -21,6 +21,12 @@ FIELDS = (
     "n_samples", "n_stat", "sum2", "sum4", "peak_weighted", "max_window_mean_square",
     "peak_displacement", "sum2_displacement", "peak_acceleration", "sum2_acceleration",
 )  # fmt: skip
+
+
+@pytest.fixture(autouse=True)
+def _no_fallback(monkeypatch):
+    """The thread keeps its passes however loaded the machine (the fallback has its test)."""
+    monkeypatch.setattr(fused, "FALLBACK_AFTER", 10**9)
 
 
 def _ours() -> list[threading.Thread]:
@@ -147,11 +153,12 @@ def test_drive_chunks_defers_only_with_threads_and_without_spectra(paper_system,
 
 def test_a_thread_that_falls_behind_hands_the_passes_back(paper_system, records, monkeypatch):
     """The thread's core taken by other jobs (here: each pass starts 20 ms late): once the
-    step has waited for it longer than its passes took, the rest of the run weights in the
-    step's thread, with the same numbers."""
+    step has waited for it longer than its passes took, the rest of the run goes back to the
+    fused kernel (the pass's state handed over), with the same numbers bit for bit."""
     import time
 
     ref, _ = _run(paper_system, records["sine"], 1000, "fused")
+    monkeypatch.setattr(fused, "FALLBACK_AFTER", 3)
     weigh = FusedStream._weigh
     where = []
 
@@ -165,7 +172,7 @@ def test_a_thread_that_falls_behind_hands_the_passes_back(paper_system, records,
     with Background(overlap=True) as side:
         for c in split_inputs(records["sine"], 1000):
             stream.advance(c, side)
-    assert stream._threads_off
-    assert where[0] == "wheelvib-background" and where[-1] == threading.main_thread().name
+    assert stream._threads_off and not stream.deferred  # the fused kernel again
+    assert set(where) == {"wheelvib-background"} and len(where) == 4
     _assert_same(stream.accumulators(), ref)
     assert not _ours()

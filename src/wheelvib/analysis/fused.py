@@ -856,12 +856,14 @@ class FusedStream:
         cs = self.contact_state
         el = (hook.el_int, hook.el_num, hook.McT, hook.D) if hook is not None else _NO_ELEMENTS
         tail = (*el, cs.active, cs.g, cs.w, cs.stats, cs.prev, cs.diag)
+        k = 0  # the samples advanced by the deferred path (all, unless it fell back)
         if self._deferred:
-            self._advance_deferred(Y, Yd, start, stat_from, tail, background)
-        else:
+            k = self._advance_deferred(Y, Yd, start, stat_from, tail, background)
+        if k < Y.shape[0]:
             _fused_core(
-                *self._maps, self._coef, Y, Yd, start, *self._state,
-                self._sos, self._zf, self._ring, self._acc, self._ist, stat_from, A, *tail,
+                *self._maps, self._coef, Y[k:], Yd[k:], start if k == 0 else 0, *self._state,
+                self._sos, self._zf, self._ring, self._acc, self._ist, max(stat_from - k, 0),
+                A, *tail,
             )  # fmt: skip
         check_state(self._state, self.kernel)
         self._next_time = float(t[-1]) + self.dt_s
@@ -885,7 +887,7 @@ class FusedStream:
             return bool(self.defer_weighting)
         return background is not None and bool(getattr(background, "overlap", False))
 
-    def _advance_deferred(self, Y, Yd, start, stat_from, tail, background) -> None:
+    def _advance_deferred(self, Y, Yd, start, stat_from, tail, background) -> int:
         """The step (and the TINY flush, the contact hook) by :func:`_fused_core` without
         sections and statistics, which writes each sample's output acceleration and
         displacement of every lane into a pooled buffer; each piece of :data:`PIPE_SAMPLES`
@@ -893,7 +895,8 @@ class FusedStream:
         statistics of x and a, the weighting and its metrics), in ``background`` (in order)
         or here. The pool holds ``backlog + 2`` buffers used in
         turn: when ``submit`` returns at most ``backlog`` passes wait and one runs, so the
-        next buffer is free."""
+        next buffer is free. Returns the samples advanced (fewer than the chunk's when the
+        thread fell behind and the run went back to the fused kernel: :func:`_undefer`)."""
         npad = self.kernel.npad
         if self._pass is None:
             self._pass = new_weigh_state(
@@ -924,12 +927,29 @@ class FusedStream:
                 self._waited_s += time.perf_counter() - t0
                 if self._jobs[0] > FALLBACK_AFTER and self._waited_s > self._passed_s:
                     # the step waited longer for the thread than the thread worked: its
-                    # core is taken (other jobs); the rest of the run weights here
+                    # core is taken (other jobs); the rest of the run is fused again
                     self._threads_off = True
-                    threads = False
                     background.finish()  # the passes already queued (raises their error)
+                    self._undefer()
+                    return k1
             else:
                 self._weigh(buf, k1 - k0, sf)
+        return Y.shape[0]
+
+    def _undefer(self) -> None:
+        """Back to the fused kernel (weighting in the step loop) from here on: the pass's
+        filter states, ring and accumulators become the kernel's, which continues them
+        with the same operations (bit for bit)."""
+        acc, ist = self._merged_state()
+        self._acc[...] = acc
+        self._ist[...] = ist
+        z1, z2, ring = self._pass[:3]
+        self._zf[:, 0, :] = z1
+        self._zf[:, 1, :] = z2
+        self._ring[...] = ring
+        self._deferred = False
+        self._pass = None
+        self._bufs = []
 
     def _weigh(self, buf: np.ndarray, nrows: int, sf: int) -> None:
         """The deferred pass of one buffered piece (any thread, in order)."""
