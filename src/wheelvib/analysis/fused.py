@@ -148,11 +148,16 @@ N_ACC = 13
 # entries of the integer state (n_ist,)
 I_POS, I_SEEN, I_STAT, I_BLOCK = 0, 1, 2, 3
 N_IST = 4
-#: Pieces after which a deferred run checks whether the weighting thread keeps up
-#: (:class:`FusedStream`: when the step has waited for it longer than its passes took, the
-#: thread's core is taken by other jobs and the rest of the run weights in the step's
-#: thread; docs/performance.md, "Weighting on the second core").
+#: Pieces after which a deferred run checks, after every piece, whether the weighting
+#: thread runs beside the step (:meth:`FusedStream._behind`); if not (its core taken by
+#: other jobs), the rest of the run goes back to the fused kernel (docs/performance.md,
+#: "Weighting on the second core (`wkt`)").
 FALLBACK_AFTER = 3
+#: The least share of the weighting thread's CPU time that must overlap the step's for the
+#: run to stay deferred: a deferred run costs about 1.2-1.5x the fused kernel's CPU (the
+#: buffers written and read on the other core), so it is faster only when nearly all of
+#: the pass runs beside the step.
+OVERLAP_MIN = 0.7
 #: Samples the step advances before its buffered accelerations and displacements are handed
 #: to the deferred pass (:class:`FusedStream` ``defer_weighting``): 4096 x 2 x 16 lanes,
 #: 1 MiB a buffer (docs/performance.md, "Weighting on the second core").
@@ -789,7 +794,8 @@ class FusedStream:
         self._jobs = [0, 0]  # weighting passes submitted, finished
         self._waited_s = 0.0  # time the step waited in Background.submit
         self._passed_s = 0.0  # time the passes took in the thread
-        self._threads_off = False  # the thread fell behind: the passes run here
+        self._threads_off = False  # the thread fell behind: the run is fused again
+        self._clock0: tuple[float, float, float] | None = None
         self.contact = contact
         self.contact_state = None
         self.record_acceleration = bool(record_acceleration)
@@ -908,8 +914,12 @@ class FusedStream:
         threads = threads and not self._threads_off
         rows = min(PIPE_SAMPLES, Y.shape[0])
         if len(self._bufs) != n_bufs or self._bufs[0].shape[0] < rows:
-            self._bufs = [np.empty((rows, 2 * npad)) for _ in range(n_bufs)]
+            # one allocation: from 4 MiB on numpy backs it by transparent huge pages,
+            # whose first touch costs a fifth of 4 kB pages' (excitation.base.OutputArena)
+            self._bufs = list(np.empty((n_bufs, rows, 2 * npad)))
             self._next_buf = 0
+        if threads and self._clock0 is None:
+            self._clock0 = (time.perf_counter(), time.process_time(), time.thread_time())
         for k0 in range(0, Y.shape[0], PIPE_SAMPLES):
             k1 = min(k0 + PIPE_SAMPLES, Y.shape[0])
             buf = self._bufs[self._next_buf]
@@ -925,9 +935,9 @@ class FusedStream:
                 t0 = time.perf_counter()
                 background.submit(self._weigh, buf, k1 - k0, sf)
                 self._waited_s += time.perf_counter() - t0
-                if self._jobs[0] > FALLBACK_AFTER and self._waited_s > self._passed_s:
-                    # the step waited longer for the thread than the thread worked: its
-                    # core is taken (other jobs); the rest of the run is fused again
+                if self._jobs[0] > FALLBACK_AFTER and self._behind():
+                    # the thread's core is taken (other jobs): the rest of the run is fused
+                    # again (a deferred run costs more CPU: it pays only beside the step)
                     self._threads_off = True
                     background.finish()  # the passes already queued (raises their error)
                     self._undefer()
@@ -935,6 +945,20 @@ class FusedStream:
             else:
                 self._weigh(buf, k1 - k0, sf)
         return Y.shape[0]
+
+    def _behind(self) -> bool:
+        """Whether the weighting thread does not run beside the step: the step waited for
+        it longer than its passes took, or less than :data:`OVERLAP_MIN` of its CPU time
+        (process CPU minus this thread's, since the first piece) overlapped the step's
+        (wall time minus this thread's CPU: what the two threads took together beyond
+        the step alone)."""
+        if self._waited_s > self._passed_s:
+            return True
+        w0, c0, m0 = self._clock0
+        wall = time.perf_counter() - w0
+        mine = time.thread_time() - m0
+        helper = time.process_time() - c0 - mine
+        return helper > 0 and (mine + helper - wall) < OVERLAP_MIN * helper
 
     def _undefer(self) -> None:
         """Back to the fused kernel (weighting in the step loop) from here on: the pass's
