@@ -148,8 +148,8 @@ N_ACC = 13
 # entries of the integer state (n_ist,)
 I_POS, I_SEEN, I_STAT, I_BLOCK = 0, 1, 2, 3
 N_IST = 4
-#: Pieces after which a deferred run checks, after every piece, whether the weighting
-#: thread runs beside the step (:meth:`FusedStream._behind`); if not (its core taken by
+#: A deferred run checks every FALLBACK_AFTER + 1 pieces whether the weighting thread ran
+#: beside the step over them (:meth:`FusedStream._behind`); if not (its core taken by
 #: other jobs), the rest of the run goes back to the fused kernel (docs/performance.md,
 #: "Weighting on the second core (`wkt`)").
 FALLBACK_AFTER = 3
@@ -795,7 +795,7 @@ class FusedStream:
         self._waited_s = 0.0  # time the step waited in Background.submit
         self._passed_s = 0.0  # time the passes took in the thread
         self._threads_off = False  # the thread fell behind: the run is fused again
-        self._clock0: tuple[float, float, float] | None = None
+        self._window: tuple | None = None  # clocks and counts at the start of a check
         self.contact = contact
         self.contact_state = None
         self.record_acceleration = bool(record_acceleration)
@@ -918,8 +918,8 @@ class FusedStream:
             # whose first touch costs a fifth of 4 kB pages' (excitation.base.OutputArena)
             self._bufs = list(np.empty((n_bufs, rows, 2 * npad)))
             self._next_buf = 0
-        if threads and self._clock0 is None:
-            self._clock0 = (time.perf_counter(), time.process_time(), time.thread_time())
+        if threads and self._window is None:
+            self._window = self._clocks()
         for k0 in range(0, Y.shape[0], PIPE_SAMPLES):
             k1 = min(k0 + PIPE_SAMPLES, Y.shape[0])
             buf = self._bufs[self._next_buf]
@@ -935,7 +935,7 @@ class FusedStream:
                 t0 = time.perf_counter()
                 background.submit(self._weigh, buf, k1 - k0, sf)
                 self._waited_s += time.perf_counter() - t0
-                if self._jobs[0] > FALLBACK_AFTER and self._behind():
+                if self._jobs[0] - self._window[5] > FALLBACK_AFTER and self._behind():
                     # the thread's core is taken (other jobs): the rest of the run is fused
                     # again (a deferred run costs more CPU: it pays only beside the step)
                     self._threads_off = True
@@ -946,18 +946,24 @@ class FusedStream:
                 self._weigh(buf, k1 - k0, sf)
         return Y.shape[0]
 
+    def _clocks(self) -> tuple:
+        return (time.perf_counter(), time.process_time(), time.thread_time(),
+                self._waited_s, self._passed_s, self._jobs[0])  # fmt: skip
+
     def _behind(self) -> bool:
-        """Whether the weighting thread does not run beside the step: the step waited for
-        it longer than its passes took, or less than :data:`OVERLAP_MIN` of its CPU time
-        (process CPU minus this thread's, since the first piece) overlapped the step's
-        (wall time minus this thread's CPU: what the two threads took together beyond
-        the step alone)."""
-        if self._waited_s > self._passed_s:
+        """Whether the weighting thread did not run beside the step over the last
+        FALLBACK_AFTER + 1 pieces (then a new window starts): the step waited for it
+        longer than its passes took, or less than :data:`OVERLAP_MIN` of its CPU time
+        (process CPU minus this thread's) overlapped the step's (wall time minus this
+        thread's CPU: what the two threads took together beyond the step alone)."""
+        w0, c0, m0, waited0, passed0, _ = self._window
+        now = self._clocks()
+        self._window = now
+        if now[3] - waited0 > now[4] - passed0:
             return True
-        w0, c0, m0 = self._clock0
-        wall = time.perf_counter() - w0
-        mine = time.thread_time() - m0
-        helper = time.process_time() - c0 - mine
+        wall = now[0] - w0
+        mine = now[2] - m0
+        helper = now[1] - c0 - mine
         return helper > 0 and (mine + helper - wall) < OVERLAP_MIN * helper
 
     def _undefer(self) -> None:
