@@ -173,6 +173,6 @@ def test_a_thread_that_falls_behind_hands_the_passes_back(paper_system, records,
         for c in split_inputs(records["sine"], 1000):
             stream.advance(c, side)
     assert stream._threads_off and not stream.deferred  # the fused kernel again
-    assert set(where) == {"wheelvib-background"} and len(where) == 4
+    assert set(where) == {"wheelvib-background"} and len(where) == 5
     _assert_same(stream.accumulators(), ref)
     assert not _ours()

@@ -157,7 +157,7 @@ FALLBACK_AFTER = 3
 #: run to stay deferred: a deferred run costs about 1.2-1.5x the fused kernel's CPU (the
 #: buffers written and read on the other core), so it is faster only when nearly all of
 #: the pass runs beside the step.
-OVERLAP_MIN = 0.7
+OVERLAP_MIN = 0.85
 #: Samples the step advances before its buffered accelerations and displacements are handed
 #: to the deferred pass (:class:`FusedStream` ``defer_weighting``): 4096 x 2 x 16 lanes,
 #: 1 MiB a buffer (docs/performance.md, "Weighting on the second core").
@@ -794,8 +794,10 @@ class FusedStream:
         self._jobs = [0, 0]  # weighting passes submitted, finished
         self._waited_s = 0.0  # time the step waited in Background.submit
         self._passed_s = 0.0  # time the passes took in the thread
+        self._passed_cpu_s = 0.0  # the thread's CPU time in the passes
         self._threads_off = False  # the thread fell behind: the run is fused again
         self._window: tuple | None = None  # clocks and counts at the start of a check
+        self._overlaps: list[float] = []  # the share of the thread's CPU beside the step
         self.contact = contact
         self.contact_state = None
         self.record_acceleration = bool(record_acceleration)
@@ -918,8 +920,6 @@ class FusedStream:
             # whose first touch costs a fifth of 4 kB pages' (excitation.base.OutputArena)
             self._bufs = list(np.empty((n_bufs, rows, 2 * npad)))
             self._next_buf = 0
-        if threads and self._window is None:
-            self._window = self._clocks()
         for k0 in range(0, Y.shape[0], PIPE_SAMPLES):
             k1 = min(k0 + PIPE_SAMPLES, Y.shape[0])
             buf = self._bufs[self._next_buf]
@@ -935,7 +935,9 @@ class FusedStream:
                 t0 = time.perf_counter()
                 background.submit(self._weigh, buf, k1 - k0, sf)
                 self._waited_s += time.perf_counter() - t0
-                if self._jobs[0] - self._window[5] > FALLBACK_AFTER and self._behind():
+                if self._window is None:  # from the second piece on (the thread started)
+                    self._window = self._clocks()
+                elif self._jobs[0] - self._window[5] > FALLBACK_AFTER and self._behind():
                     # the thread's core is taken (other jobs): the rest of the run is fused
                     # again (a deferred run costs more CPU: it pays only beside the step)
                     self._threads_off = True
@@ -947,24 +949,28 @@ class FusedStream:
         return Y.shape[0]
 
     def _clocks(self) -> tuple:
-        return (time.perf_counter(), time.process_time(), time.thread_time(),
+        return (time.perf_counter(), self._passed_cpu_s, time.thread_time(),
                 self._waited_s, self._passed_s, self._jobs[0])  # fmt: skip
 
     def _behind(self) -> bool:
         """Whether the weighting thread did not run beside the step over the last
         FALLBACK_AFTER + 1 pieces (then a new window starts): the step waited for it
-        longer than its passes took, or less than :data:`OVERLAP_MIN` of its CPU time
-        (process CPU minus this thread's) overlapped the step's (wall time minus this
-        thread's CPU: what the two threads took together beyond the step alone)."""
-        w0, c0, m0, waited0, passed0, _ = self._window
+        longer than its passes took, or less than :data:`OVERLAP_MIN` of its CPU time in
+        the passes finished meanwhile (its own thread clock) overlapped the step's (wall
+        time minus this thread's CPU: what the two threads took together beyond the step
+        alone)."""
+        w0, h0, m0, waited0, passed0, _ = self._window
         now = self._clocks()
         self._window = now
         if now[3] - waited0 > now[4] - passed0:
             return True
         wall = now[0] - w0
         mine = now[2] - m0
-        helper = now[1] - c0 - mine
-        return helper > 0 and (mine + helper - wall) < OVERLAP_MIN * helper
+        helper = now[1] - h0
+        if helper < 0.1 * mine:  # too little of the thread's work finished to judge
+            return False
+        self._overlaps.append((mine + helper - wall) / helper)
+        return (mine + helper - wall) < OVERLAP_MIN * helper
 
     def _undefer(self) -> None:
         """Back to the fused kernel (weighting in the step loop) from here on: the pass's
@@ -984,7 +990,9 @@ class FusedStream:
     def _weigh(self, buf: np.ndarray, nrows: int, sf: int) -> None:
         """The deferred pass of one buffered piece (any thread, in order)."""
         t0 = time.perf_counter()
+        c0 = time.thread_time()
         weigh_rows(buf, nrows, sf, self._sos, *self._pass)
+        self._passed_cpu_s += time.thread_time() - c0
         self._passed_s += time.perf_counter() - t0
         self._jobs[1] += 1
 
