@@ -207,3 +207,38 @@ def test_road_inputs_refuse_a_bad_time_step_by_name(model, dt):
     for build in (road_inputs, iter_road_inputs):
         with pytest.raises(wv.errors.ParameterError, match="dt must be > 0 s"):
             build(model, "iso8608:C", 1.0, 5.0, dt)
+
+
+@pytest.mark.parametrize("waviness", [2.0, 1.3, 3.1])
+def test_same_phase_is_the_comparison_with_the_coherence(waviness):
+    """The left track's coherent lines, the Bessel function evaluated only under the group
+    bounds, are ``pick < track_coherence(n)`` of every line: uniform draws, and draws just
+    at, below and above each line's rho (the bound's margin is what makes these equal)."""
+    rng = np.random.default_rng(5)
+    for width, period in ((0.56, 120.0), (0.0, 30.0), (2.0, 7.3), (0.05, 500.0)):
+        n = np.arange(1, 20_001) / period
+        rho = roads.track_coherence(n, width, "isotropic", waviness)
+        picks = [rng.uniform(0.0, 1.0, n.size), rho, np.nextafter(rho, 0), np.nextafter(rho, 1)]
+        picks.append(np.where(rng.random(n.size) < 0.5, 0.0, rho))
+        for pick in picks:
+            got = roads._same_phase(n, pick, width, "isotropic", waviness)
+            np.testing.assert_array_equal(got, pick < rho)
+    for model in ("identical", "independent"):
+        pick = rng.uniform(0.0, 1.0, 100)
+        ref = pick < roads.track_coherence(n[:100], 0.5, model)
+        np.testing.assert_array_equal(roads._same_phase(n[:100], pick, 0.5, model, 2.0), ref)
+
+
+def test_irfft_over_the_spectra_is_irfft():
+    """The batched inverse transform written over its input (and on two threads) gives
+    scipy.fft.irfft's numbers row by row, for even and odd lengths."""
+    import scipy.fft
+
+    rng = np.random.default_rng(2)
+    for N, rows in ((20480, 8), (12_005, 3), (6_075, 1)):
+        X = rng.standard_normal((rows, N // 2 + 1)) + 1j * rng.standard_normal((rows, N // 2 + 1))
+        ref = [scipy.fft.irfft(X[r], n=N) for r in range(rows)]
+        for workers in (1, 2):
+            got = roads._irfft_rows_over(X.copy(), N, workers)
+            for r in range(rows):
+                np.testing.assert_array_equal(got[r], ref[r])

@@ -49,6 +49,7 @@ independent for short ones.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -56,6 +57,11 @@ import scipy.fft
 import scipy.special
 
 from wheelvib.errors import ParameterError
+
+try:  # the transform of scipy.fft.irfft, called with an output array (_irfft_rows_over)
+    from scipy.fft._pocketfft import pypocketfft as _pocketfft
+except ImportError:  # pragma: no cover - another scipy
+    _pocketfft = None
 
 #: Reference spatial frequency n0 [cycles/m] (ISO 8608:2016, 5.3).
 N0_CYCLES_PER_M = 0.1
@@ -292,7 +298,7 @@ class RandomProfile:
         }
 
 
-def sample_many(requests) -> list[tuple[np.ndarray, np.ndarray]]:
+def sample_many(requests, workers: int | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
     """:meth:`RandomProfile.sample` of several ``(profile, shift_m, track)`` requests (the
     profiles of one period and grid: a road's tracks and footprint radii), bit for bit.
 
@@ -300,7 +306,9 @@ def sample_many(requests) -> list[tuple[np.ndarray, np.ndarray]]:
     pocketfft transforms rows in SIMD lanes with the operations of one row at a time (the
     same numbers, tested), and one large buffer in place of two fresh arrays per
     transform is most of the saving where first touching memory is dear (a random road's
-    inputs: 0.22 -> 0.13 us/step on the 2-core VM, docs/performance.md)."""
+    inputs: 0.22 -> 0.13 us/step on the 2-core VM, docs/performance.md). ``workers``:
+    threads of the batched transform (default :data:`FFT_WORKERS`); each row is the same
+    pocketfft call on either thread, so the numbers do not depend on it (tested)."""
     requests = list(requests)
     if not requests:
         return []
@@ -311,13 +319,17 @@ def sample_many(requests) -> list[tuple[np.ndarray, np.ndarray]]:
     per = max(1, SAMPLE_MANY_BYTES // (2 * nb * 16))  # requests a batch (its spectra)
     if per < len(requests):
         return [got for i in range(0, len(requests), per)
-                for got in sample_many(requests[i : i + per])]  # fmt: skip
+                for got in sample_many(requests[i : i + per], workers)]  # fmt: skip
     # Without a shift, the lines above the band are +0 in sample() (zeros times N / 2 and
     # times j 2 pi n): irfft pads a shorter input with +0, so only the lines up to the
     # band's end are written. A shift keeps every line (0 exp(j phi) may be -0).
     top = max(p.k_first + p.band_spectra.shape[1] for p, _, _ in requests)
     width = nb if any(shift != 0.0 for _, shift, _ in requests) else min(nb, top)
-    X = np.empty((2 * len(requests), width), dtype=complex)
+    # the lines above ``width`` are the +0 irfft would pad with, written here: irfft's
+    # padding (scipy's ``_fix_shape``) copied the spectra into fresh zeroed pages, which
+    # cost more than the transforms (docs/performance.md, "Random road inputs")
+    X = np.empty((2 * len(requests), nb), dtype=complex)
+    X[:, width:] = 0.0
     full: dict[int, np.ndarray] = {}
     tw = (2j * np.pi * requests[0][0].n_cycles_per_m)[:width]
     for r, (p, shift_m, track) in enumerate(requests):
@@ -326,10 +338,27 @@ def sample_many(requests) -> list[tuple[np.ndarray, np.ndarray]]:
         c = full[id(p)][track]
         if shift_m != 0.0:
             c = c * np.exp(2j * np.pi * p.n_cycles_per_m * shift_m)
-        np.multiply(c, N / 2.0, out=X[2 * r])
-        np.multiply(X[2 * r], tw, out=X[2 * r + 1])
-    hd = scipy.fft.irfft(X, n=N, axis=-1, overwrite_x=True)
+        np.multiply(c, N / 2.0, out=X[2 * r, :width])
+        np.multiply(X[2 * r, :width], tw, out=X[2 * r + 1, :width])
+    hd = _irfft_rows_over(X, N, _workers(workers))
     return [(hd[2 * r], hd[2 * r + 1]) for r in range(len(requests))]
+
+
+def _irfft_rows_over(X: np.ndarray, N: int, workers: int) -> np.ndarray:
+    """``scipy.fft.irfft(X, n=N, axis=-1)`` of the rows of ``X`` (C-ordered, N // 2 + 1
+    columns), written over ``X``: the same pocketfft call (``c2r``, the norm of irfft) with
+    its output given as the rows' first N doubles, so the period takes one buffer of fresh
+    pages, not two (first touching memory is dear on the 2-core VM, docs/performance.md).
+    pocketfft copies a row's input to its work buffer before it writes that row's output,
+    and no row's output overlaps another row's input, so the numbers are those of irfft
+    (tested). Without scipy's private ``pypocketfft`` (another scipy), ``irfft`` itself."""
+    out = X.view(np.float64)[:, :N]
+    if _pocketfft is not None:
+        try:
+            return _pocketfft.c2r(X, (X.ndim - 1,), N, False, 2, out, workers)
+        except (TypeError, ValueError, RuntimeError):  # another signature: the public call
+            pass
+    return scipy.fft.irfft(X, n=N, axis=-1, workers=workers)
 
 
 def _spectra_to(p: RandomProfile, width: int) -> np.ndarray:
@@ -345,6 +374,22 @@ def _spectra_to(p: RandomProfile, width: int) -> np.ndarray:
 #: requests of a chunked ride's whole period of 2^19 points; longer in-memory periods are
 #: transformed a request at a time, as :meth:`RandomProfile.sample` does).
 SAMPLE_MANY_BYTES = 1 << 25
+
+#: Threads of a random road's batched transforms (:func:`sample_many`, the chirp-z blocks
+#: of :class:`MultiBlockSampler`), at most the CPUs this process may use: pocketfft hands
+#: each thread whole rows, each row the same computation as on one thread, so the
+#: realisation does not depend on it (tested). Set 1 for one thread.
+FFT_WORKERS = 2
+
+
+def _workers(workers: int | None) -> int:
+    """``workers``, or :data:`FFT_WORKERS`, bounded by the CPUs available (at least 1)."""
+    want = FFT_WORKERS if workers is None else workers
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # not on Linux
+        cpus = os.cpu_count() or 1
+    return max(1, min(int(want), cpus))
 
 
 def _cis(theta: np.ndarray) -> np.ndarray:
@@ -489,6 +534,32 @@ def _draw_band(rng: np.random.Generator, n_total: int, k0: int, k1: int, high: f
     return np.concatenate(kept) if kept else np.zeros(0)
 
 
+#: Lines of one bound of :func:`_same_phase`.
+_COHERENCE_GROUP = 32
+
+
+def _same_phase(n, pick, track_width_m: float, coherence: str, waviness: float) -> np.ndarray:
+    """``pick < track_coherence(n, ...)`` for ascending ``n`` (the left track's lines that
+    take the right track's phase), the coherence evaluated only where that can hold.
+
+    rho(n) = 2 (z/2)^nu K_nu(z) / Gamma(nu) decreases with z = 2 pi n B
+    (d/dz z^nu K_nu(z) = -z^nu K_{nu-1}(z) < 0), so rho at the first line of a group of
+    :data:`_COHERENCE_GROUP` lines bounds the group's (with a margin of 1e-9, far above the
+    rounding of K_nu): a line whose draw is above the bound is not coherent, and the others
+    are compared with their own rho, computed element by element as over the whole band
+    (the same numbers, tested). The Bessel function was half a random profile's cost; few
+    lines need it (rho < 0.02 above z = 5 while the draws are uniform on [0, 1))."""
+    if coherence != "isotropic":
+        return pick < track_coherence(n, track_width_m, coherence, waviness)
+    G = _COHERENCE_GROUP
+    bound = np.repeat(track_coherence(n[::G], track_width_m, coherence, waviness), G)
+    cand = np.flatnonzero(pick < bound[: n.size] * (1.0 + 1e-9) + np.finfo(float).tiny)
+    same = np.zeros(n.size, dtype=bool)
+    if cand.size:
+        same[cand] = pick[cand] < track_coherence(n[cand], track_width_m, coherence, waviness)
+    return same
+
+
 def generate_profile(
     gd_n0_m3: float,
     length_m: float,
@@ -577,11 +648,10 @@ def generate_profile(
         sl = slice(b0, b0 + _LINE_BLOCK)
         nb = n[sl]
         amp = np.sqrt(2.0 * displacement_psd(nb, gd_n0_m3, waviness) / period)
-        rho = track_coherence(nb, track_width_m, coherence, waviness)
         # Partial coherence with exact line power on both tracks: line k of the left track
         # takes the right track's phase with probability rho(n_k), else an independent
         # phase, so that E[c_left c_right*] = rho Gd dn: the cross-spectrum of the model.
-        same = pick[sl] < rho
+        same = _same_phase(nb, pick[sl], track_width_m, coherence, waviness)
         phase_left = np.where(same, phase_right[sl], phase_other[sl])
         spectra[0, sl] = amp * np.exp(1j * phase_right[sl])
         spectra[1, sl] = amp * np.exp(1j * phase_left)
