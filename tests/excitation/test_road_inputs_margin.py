@@ -242,3 +242,48 @@ def test_irfft_over_the_spectra_is_irfft():
             got = roads._irfft_rows_over(X.copy(), N, workers)
             for r in range(rows):
                 np.testing.assert_array_equal(got[r], ref[r])
+
+
+def test_multi_block_sampler_is_block_sampler():
+    """The chirp-z blocks of several tracks, radii and shifts in one batched transform are
+    each request's BlockSampler.sample, bit for bit (any start, odd counts, one or two
+    threads)."""
+    p = roads.generate_profile(1e-4, 9.0, 0.002, seed=4, band_cycles_per_m=(0.3, 200.0))
+    env = enveloping.enveloped_profile(p, 0.05)
+    reqs = [(p, 0, 0.0), (env, 1, 0.0), (env, 0, 0.0123), (p, 1, -0.3)]
+    for workers in (1, 2):
+        multi = roads.MultiBlockSampler(reqs, workers)
+        for start, count in (
+            (0, 5),
+            (3001, 1999),
+            (p.n_points - 7, 20),
+            (3 * p.n_points + 11, 801),
+        ):
+            for (h, dh), (q, track, shift) in zip(multi.sample(start, count), reqs, strict=True):
+                h0, dh0 = roads.BlockSampler(q).sample(start, count, track, shift)
+                np.testing.assert_array_equal(h, h0)
+                np.testing.assert_array_equal(dh, dh0)
+
+
+@pytest.mark.parametrize("dt", [1e-3, 1.1e-3])  # an exact and a Fourier-shifted rear delay
+def test_chunked_chirp_z_route_is_the_blocks_of_each_wheel(monkeypatch, model, dt):
+    """A period above RANDOM_WHOLE_MAX_POINTS: every chunk is each wheel's BlockSampler
+    blocks (aligned on RANDOM_BLOCK_POINTS), as before the blocks were batched."""
+    monkeypatch.setattr(wheels, "RANDOM_WHOLE_MAX_POINTS", 1000)
+    monkeypatch.setattr(wheels, "RANDOM_BLOCK_POINTS", 1500)
+    v, T = 0.77, 3.0
+    p = wheels.iso8608_profile_for(model, "C", v, T, dt, 3, None, 2.0, (0.5, 80.0), "isotropic")
+    _, n_t, _, _, groups, wheel = wheels._random_road_plan(model, p, v, T, dt)
+    B = int(max(1500, p.band_spectra.shape[1] // 2))
+    nblk = (n_t + max(groups.values())) // B + 1
+    ref = {}
+    for key in groups:
+        s = roads.BlockSampler(enveloping.enveloped_profile(p, key[2]))
+        parts = [s.sample(b * B, B, key[0], key[1]) for b in range(nblk)]
+        ref[key] = [np.concatenate([q[i] for q in parts]) for i in (0, 1)]
+    chunks = list(wheels.iter_random_road_inputs(model, p, v, T, dt, 701))
+    d = np.concatenate([c.displacement_m for c in chunks])
+    vel = np.concatenate([c.velocity_m_s for c in chunks])
+    for col, (key, off) in enumerate(wheel):
+        np.testing.assert_array_equal(d[:, col], ref[key][0][off : off + n_t])
+        np.testing.assert_array_equal(vel[:, col], ref[key][1][off : off + n_t] * v)

@@ -503,6 +503,76 @@ class BlockSampler:
         return out[0], out[1]
 
 
+class MultiBlockSampler:
+    """:meth:`BlockSampler.sample` of several ``(profile, track, shift_m)`` requests at once
+    (a road's tracks and footprint radii: profiles of one period, grid and band), bit for
+    bit.
+
+    What the requests share is computed once: the chirp kernel and its FFT, the phase
+    factors w^{(k0+l) start} of a block. The rows (heights and slopes of each request) are
+    transformed in batches by pocketfft (the same numbers as one row at a time, tested):
+    one request's two rows fill its SIMD lanes on one thread, two requests' four rows its
+    lanes on two (:data:`FFT_WORKERS`), in one work array kept from block to block (of
+    2 x L values a request of the batch, L >= lines + block: a larger batch would hold
+    more memory for no speed)."""
+
+    def __init__(self, requests, workers: int | None = None) -> None:
+        self.requests = list(requests)
+        if not self.requests:
+            raise ParameterError("no profile to sample")
+        first = self.requests[0][0]
+        shape = (first.n_points, first.k_first, first.band_spectra.shape[1])
+        for p, _, _ in self.requests:
+            if (p.n_points, p.k_first, p.band_spectra.shape[1]) != shape:
+                raise ParameterError("the profiles of one batch need one period, grid and band")
+        self._one = BlockSampler(first)
+        self._workers = _workers(workers)
+        self._per = min(len(self.requests), 2 if self._workers > 1 else 1)
+        self._rows = np.empty((0, 0), dtype=complex)
+
+    def sample(self, start: int, count: int) -> list[tuple[np.ndarray, np.ndarray]]:
+        """[(h, dh/dx)] at grid points start ... start + count - 1, one pair per request
+        (:meth:`BlockSampler.sample` of each)."""
+        if count < 1:
+            raise ParameterError(f"block length must be >= 1, got {count!r}")
+        one = self._one
+        L, V, outer = one._kernel_fft(int(count))
+        K = one.K
+        if self._rows.shape != (2 * self._per, L):
+            self._rows = np.empty((2 * self._per, L), dtype=complex)
+        s0 = np.int64(int(start) % one.N)
+        phase = np.empty(K, dtype=complex)
+        for b0 in range(0, K, _LINE_BLOCK):  # w^{(k0+l) start}, phases reduced modulo N
+            b1 = min(K, b0 + _LINE_BLOCK)
+            r = np.arange(one.k0 + b0, one.k0 + b1, dtype=np.int64)
+            r *= s0
+            r %= np.int64(one.N)
+            phase[b0:b1] = _cis(r * (2.0 * np.pi / one.N))
+        out = []
+        for g0 in range(0, len(self.requests), self._per):
+            batch = self.requests[g0 : g0 + self._per]
+            U = self._rows[: 2 * len(batch)]
+            for i, (p, track, shift_m) in enumerate(batch):
+                for b0 in range(0, K, _LINE_BLOCK):  # BlockSampler.sample's a_l
+                    b1 = min(K, b0 + _LINE_BLOCK)
+                    seg = U[2 * i, b0:b1]
+                    np.multiply(phase[b0:b1], p.band_spectra[track, b0:b1], out=seg)
+                    seg *= one._chirp_l[b0:b1]
+                    two_pi_n = one._two_pi_n(b0, b1)
+                    if shift_m != 0.0:
+                        seg *= _cis(two_pi_n * shift_m)
+                    U[2 * i + 1, b0:b1] = seg
+                    U[2 * i + 1, b0:b1] *= 1j * two_pi_n  # d/dx: each line times j 2 pi n_k
+            U[:, K:] = 0.0
+            U = scipy.fft.fft(U, axis=-1, overwrite_x=True, workers=self._workers)  # in place
+            U *= V
+            U = scipy.fft.ifft(U, axis=-1, overwrite_x=True, workers=self._workers)
+            res = U[:, :count]
+            res *= outer
+            out += [(res[2 * i].real.copy(), res[2 * i + 1].real.copy()) for i in range(len(batch))]
+        return out
+
+
 #: Lines drawn per call of the random generator while building a profile (bounds memory).
 _DRAW_BLOCK = 1 << 18
 #: Lines whose amplitude and coherence are computed at once (bounds the temporaries).

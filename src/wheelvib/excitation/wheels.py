@@ -45,7 +45,7 @@ from wheelvib.excitation.enveloping import (
 from wheelvib.excitation.events import RoadEvent, exact_centre_path
 from wheelvib.excitation.roads import (
     DEFAULT_WAVINESS,
-    BlockSampler,
+    MultiBlockSampler,
     RandomProfile,
     class_value_m3,
     generate_profile,
@@ -382,18 +382,21 @@ def iter_random_road_inputs(
             yield generated_inputs(arena.arange_times(k0, k1, dt_s), disp, vel,
                                    layout.input_names, desc, dt_s)  # fmt: skip
         return
-    samplers = {r: BlockSampler(enveloped_profile(profile, r)) for r in {k[2] for k in groups}}
-    K = next(iter(samplers.values())).K
+    keys = list(groups)
+    envs = {r: enveloped_profile(profile, r) for r in {k[2] for k in keys}}
+    sampler = MultiBlockSampler([(envs[k[2]], k[0], k[1]) for k in keys])
+    K = int(profile.band_spectra.shape[1])
     block = int(min(RANDOM_BLOCK_MAX_POINTS, max(RANDOM_BLOCK_POINTS, K // 2)))
-    grids = {key: _GridBlocks(samplers[key[2]], key[0], key[1], block) for key in groups}
+    grid = _GridBlocks(sampler, block)
+    row = {key: i for i, key in enumerate(keys)}
     for k0, k1 in bounds:
-        cache = {key: g.get(k0, k1 + groups[key]) for key, g in grids.items()}
+        grid.drop_before(k0)
         disp = arena.empty((k1 - k0, m))
         vel = arena.empty((k1 - k0, m))
         for p, (key, off) in enumerate(wheel):
-            h, dh = cache[key]
-            disp[:, p] = h[off : off + k1 - k0]
-            np.multiply(dh[off : off + k1 - k0], v, out=vel[:, p])
+            h, dh = grid.get(row[key], k0 + off, k1 + off)
+            disp[:, p] = h
+            np.multiply(dh, v, out=vel[:, p])
         yield generated_inputs(
             arena.arange_times(k0, k1, dt_s), disp, vel, layout.input_names, desc, dt_s
         )
@@ -407,25 +410,37 @@ def _sample_groups(profile: RandomProfile, keys) -> list[tuple[np.ndarray, np.nd
 
 
 class _GridBlocks:
-    """Grid values of one track, evaluated once each in aligned blocks of ``block`` points
-    (so that front and rear wheels read the very same numbers) and dropped once passed."""
+    """Grid values of every (track, shift, radius) request of a :class:`MultiBlockSampler`,
+    evaluated once each in aligned blocks of ``block`` points, all requests together (so
+    that front and rear wheels read the very same numbers) and dropped once passed."""
 
-    def __init__(self, sampler, track: int, shift_m: float, block: int) -> None:
-        self.sampler, self.track, self.shift_m = sampler, track, shift_m
+    def __init__(self, sampler: MultiBlockSampler, block: int) -> None:
+        self.sampler = sampler
         self.block = max(2, int(block))
-        self._blocks: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._blocks: dict[int, list[tuple[np.ndarray, np.ndarray]]] = {}
 
-    def get(self, j0: int, j1: int) -> tuple[np.ndarray, np.ndarray]:
+    def drop_before(self, j: int) -> None:
+        """Forget the blocks wholly before grid point ``j``."""
+        for b in [b for b in self._blocks if b < j // self.block]:
+            del self._blocks[b]
+
+    def get(self, i: int, j0: int, j1: int) -> tuple[np.ndarray, np.ndarray]:
+        """(h, dh/dx) of request ``i`` at grid points j0 ... j1 - 1 (views within a block)."""
         B = self.block
         b0, b1 = j0 // B, (j1 - 1) // B
-        for b in [b for b in self._blocks if b < b0]:
-            del self._blocks[b]
         for b in range(b0, b1 + 1):
             if b not in self._blocks:
-                self._blocks[b] = self.sampler.sample(b * B, B, self.track, self.shift_m)
-        h = np.concatenate([self._blocks[b][0] for b in range(b0, b1 + 1)])
-        dh = np.concatenate([self._blocks[b][1] for b in range(b0, b1 + 1)])
-        return h[j0 - b0 * B : j1 - b0 * B], dh[j0 - b0 * B : j1 - b0 * B]
+                self._blocks[b] = self.sampler.sample(b * B, B)
+        parts = [
+            (self._blocks[b][i], max(j0 - b * B, 0), min(j1 - b * B, B)) for b in range(b0, b1 + 1)
+        ]
+        if len(parts) == 1:
+            (h, dh), a, e = parts[0]
+            return h[a:e], dh[a:e]
+        return (
+            np.concatenate([h[a:e] for (h, _), a, e in parts]),
+            np.concatenate([dh[a:e] for (_, dh), a, e in parts]),
+        )
 
 
 def iso8608_profile_for(
