@@ -158,6 +158,15 @@ def test_sample_many_is_sample(model):
             h0, dh0 = q.sample(s, t)
             np.testing.assert_array_equal(h, h0)
             np.testing.assert_array_equal(dh, dh0)
+    # written into strided views (the chunked route's columns), on one and two threads
+    reqs = unshifted[:1] + shifted[2:] + unshifted[1:]
+    for workers in (1, 2):
+        cols = np.full((p.n_points, 2, len(reqs)), np.nan)
+        roads.sample_many_into(reqs, [cols[:, :, i].T for i in range(len(reqs))], workers)
+        for i, (q, s, t) in enumerate(reqs):
+            h0, dh0 = q.sample(s, t)
+            np.testing.assert_array_equal(cols[:, 0, i], h0)
+            np.testing.assert_array_equal(cols[:, 1, i], dh0)
 
 
 def test_output_arena_views_and_generated_inputs():
@@ -246,23 +255,21 @@ def test_irfft_over_the_spectra_is_irfft():
 
 def test_multi_block_sampler_is_block_sampler():
     """The chirp-z blocks of several tracks, radii and shifts in one batched transform are
-    each request's BlockSampler.sample, bit for bit (any start, odd counts, one or two
-    threads)."""
+    each request's BlockSampler.sample, bit for bit (any start, odd counts)."""
     p = roads.generate_profile(1e-4, 9.0, 0.002, seed=4, band_cycles_per_m=(0.3, 200.0))
     env = enveloping.enveloped_profile(p, 0.05)
     reqs = [(p, 0, 0.0), (env, 1, 0.0), (env, 0, 0.0123), (p, 1, -0.3)]
-    for workers in (1, 2):
-        multi = roads.MultiBlockSampler(reqs, workers)
-        for start, count in (
-            (0, 5),
-            (3001, 1999),
-            (p.n_points - 7, 20),
-            (3 * p.n_points + 11, 801),
-        ):
-            for (h, dh), (q, track, shift) in zip(multi.sample(start, count), reqs, strict=True):
-                h0, dh0 = roads.BlockSampler(q).sample(start, count, track, shift)
-                np.testing.assert_array_equal(h, h0)
-                np.testing.assert_array_equal(dh, dh0)
+    multi = roads.MultiBlockSampler(reqs)
+    for start, count in (
+        (0, 5),
+        (3001, 1999),
+        (p.n_points - 7, 20),
+        (3 * p.n_points + 11, 801),
+    ):
+        for (h, dh), (q, track, shift) in zip(multi.sample(start, count), reqs, strict=True):
+            h0, dh0 = roads.BlockSampler(q).sample(start, count, track, shift)
+            np.testing.assert_array_equal(h, h0)
+            np.testing.assert_array_equal(dh, dh0)
 
 
 @pytest.mark.parametrize("dt", [1e-3, 1.1e-3])  # an exact and a Fourier-shifted rear delay
@@ -287,3 +294,39 @@ def test_chunked_chirp_z_route_is_the_blocks_of_each_wheel(monkeypatch, model, d
     for col, (key, off) in enumerate(wheel):
         np.testing.assert_array_equal(d[:, col], ref[key][0][off : off + n_t])
         np.testing.assert_array_equal(vel[:, col], ref[key][1][off : off + n_t] * v)
+
+
+def _with_radii(model, front, rear):
+    import dataclasses
+
+    inputs = tuple(
+        dataclasses.replace(w, wheel_radius_m=front if w.axle == "front" else rear)
+        for w in model.inputs
+    )
+    return dataclasses.replace(model, inputs=inputs)
+
+
+@pytest.mark.parametrize(
+    ("radii", "v", "T", "dt", "coherence"),
+    [
+        (None, 1.0, 2.0, 1e-3, "isotropic"),  # the model's casters and rear wheels
+        ((None, None), 1.7, 3.0037, 1e-3, "independent"),  # point contact: shared groups
+        ((0.2, 0.2), 0.5, 2.0, 2e-3, "identical"),  # equal radii: shared groups
+        (None, 0.77, 3.3, 1.1e-3, "isotropic"),  # a Fourier-shifted rear delay
+        ("seated4", 1.0, 2.5, 1e-3, "isotropic"),  # one input
+    ],
+)
+def test_chunked_whole_period_is_the_in_memory_inputs(model, radii, v, T, dt, coherence):
+    """The chunked route's period transformed straight into the chunks' columns gives the
+    in-memory inputs bit for bit, for chunks of any size."""
+    if radii == "seated4":
+        m = wv.read_model(wv.model.io.preset_path("seated4"))
+    else:
+        m = model if radii is None else _with_radii(model, *radii)
+    p = wheels.iso8608_profile_for(m, "C", v, T, dt, 7, None, 2.0, (0.5, 80.0), coherence)
+    ref = wheels.random_road_inputs(m, p, v, T, dt)
+    for chunk in (997, 16384):
+        parts = list(wheels.iter_random_road_inputs(m, p, v, T, dt, chunk))
+        for name in ("time_s", "displacement_m", "velocity_m_s"):
+            got = np.concatenate([getattr(c, name) for c in parts])
+            np.testing.assert_array_equal(got, getattr(ref, name))

@@ -50,6 +50,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -344,6 +345,60 @@ def sample_many(requests, workers: int | None = None) -> list[tuple[np.ndarray, 
     return [(hd[2 * r], hd[2 * r + 1]) for r in range(len(requests))]
 
 
+def sample_many_into(requests, outs, workers: int | None = None) -> None:
+    """:func:`sample_many` of ``(profile, shift_m, track)`` requests of one period, each
+    request's (heights, slopes) written into ``outs[i]``, a float64 view of shape (2, N)
+    with any strides (the columns of a chunked ride's inputs), bit for bit: the spectra of
+    every row are :func:`sample_many`'s and each is transformed by the same pocketfft call,
+    a request at a time through a reused work array of two rows (the whole period's
+    spectra of a ride are never held at once). ``workers`` (default :data:`FFT_WORKERS`):
+    threads, each with its own work array and requests (pocketfft releases the GIL; each
+    call's numbers do not depend on the thread). Without scipy's private ``pypocketfft``,
+    :func:`sample_many`'s rows are copied in."""
+    requests, outs = list(requests), list(outs)
+    if not requests:
+        return
+    N = requests[0][0].n_points
+    if _pocketfft is None or any(p.n_points != N for p, _, _ in requests):
+        for (h, dh), out in zip(sample_many(requests), outs, strict=True):
+            out[0], out[1] = h, dh
+        return
+    if _workers(workers) < 2 or len(requests) < 2:
+        _sample_into(requests, outs)
+        return
+    other = threading.Thread(target=_sample_into, args=(requests[1::2], outs[1::2]))
+    other.start()
+    try:
+        _sample_into(requests[::2], outs[::2])
+    finally:
+        other.join()
+
+
+def _sample_into(requests, outs) -> None:
+    """:func:`sample_many_into`'s loop on one thread (one work array)."""
+    N = requests[0][0].n_points
+    nb = N // 2 + 1
+    X = np.empty((2, nb), dtype=complex)
+    n = requests[0][0].n_cycles_per_m
+    tw = 2j * np.pi * n
+    written = 0  # X[:, :written] may hold an earlier request's lines
+    for (p, shift_m, track), out in zip(requests, outs, strict=True):
+        # sample_many's row: its lines up to the band's end (every line if shifted), +0 above
+        top = min(nb, p.k_first + p.band_spectra.shape[1])
+        width = nb if shift_m != 0.0 else top
+        c = _spectra_to(p, width)[track]
+        if shift_m != 0.0:
+            c = c * np.exp(2j * np.pi * p.n_cycles_per_m * shift_m)
+        np.multiply(c, N / 2.0, out=X[0, :width])
+        np.multiply(X[0, :width], tw[:width], out=X[1, :width])
+        if not written:
+            X[:, width:] = 0.0
+        elif written > width:
+            X[:, width:written] = 0.0
+        written = max(written, width)
+        _pocketfft.c2r(X, (1,), N, False, 2, out, 1)
+
+
 def _irfft_rows_over(X: np.ndarray, N: int, workers: int) -> np.ndarray:
     """``scipy.fft.irfft(X, n=N, axis=-1)`` of the rows of ``X`` (C-ordered, N // 2 + 1
     columns), written over ``X``: the same pocketfft call (``c2r``, the norm of irfft) with
@@ -375,10 +430,11 @@ def _spectra_to(p: RandomProfile, width: int) -> np.ndarray:
 #: transformed a request at a time, as :meth:`RandomProfile.sample` does).
 SAMPLE_MANY_BYTES = 1 << 25
 
-#: Threads of a random road's batched transforms (:func:`sample_many`, the chirp-z blocks
-#: of :class:`MultiBlockSampler`), at most the CPUs this process may use: pocketfft hands
-#: each thread whole rows, each row the same computation as on one thread, so the
-#: realisation does not depend on it (tested). Set 1 for one thread.
+#: Threads of a random road's whole-period transforms (:func:`sample_many`, in memory:
+#: pocketfft's threads over the batch's rows; :func:`sample_many_into`, chunked: the
+#: requests shared between two threads), at most the CPUs this process may use. Each row
+#: is the same pocketfft computation on any thread, so the realisation does not depend on
+#: it (tested). Set 1 for one thread.
 FFT_WORKERS = 2
 
 
@@ -509,14 +565,14 @@ class MultiBlockSampler:
     bit.
 
     What the requests share is computed once: the chirp kernel and its FFT, the phase
-    factors w^{(k0+l) start} of a block. The rows (heights and slopes of each request) are
-    transformed in batches by pocketfft (the same numbers as one row at a time, tested):
-    one request's two rows fill its SIMD lanes on one thread, two requests' four rows its
-    lanes on two (:data:`FFT_WORKERS`), in one work array kept from block to block (of
-    2 x L values a request of the batch, L >= lines + block: a larger batch would hold
-    more memory for no speed)."""
+    factors w^{(k0+l) start} of a block. Each request's two rows (heights, slopes) fill
+    pocketfft's SIMD lanes in one transform and one inverse (the same numbers as one row at
+    a time, tested), in one work array of 2 x L values (L >= lines + block) kept from block
+    to block. Batching more rows (for a second thread) would hold 2 x L values more a
+    request, which a 27-min ride's chunked memory test does not allow
+    (tests/test_ride_streaming.py)."""
 
-    def __init__(self, requests, workers: int | None = None) -> None:
+    def __init__(self, requests) -> None:
         self.requests = list(requests)
         if not self.requests:
             raise ParameterError("no profile to sample")
@@ -526,8 +582,7 @@ class MultiBlockSampler:
             if (p.n_points, p.k_first, p.band_spectra.shape[1]) != shape:
                 raise ParameterError("the profiles of one batch need one period, grid and band")
         self._one = BlockSampler(first)
-        self._workers = _workers(workers)
-        self._per = min(len(self.requests), 2 if self._workers > 1 else 1)
+        self._per = 1  # requests a transform
         self._rows = np.empty((0, 0), dtype=complex)
 
     def sample(self, start: int, count: int) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -564,9 +619,9 @@ class MultiBlockSampler:
                     U[2 * i + 1, b0:b1] = seg
                     U[2 * i + 1, b0:b1] *= 1j * two_pi_n  # d/dx: each line times j 2 pi n_k
             U[:, K:] = 0.0
-            U = scipy.fft.fft(U, axis=-1, overwrite_x=True, workers=self._workers)  # in place
+            U = scipy.fft.fft(U, axis=-1, overwrite_x=True)  # in place
             U *= V
-            U = scipy.fft.ifft(U, axis=-1, overwrite_x=True, workers=self._workers)
+            U = scipy.fft.ifft(U, axis=-1, overwrite_x=True)
             res = U[:, :count]
             res *= outer
             out += [(res[2 * i].real.copy(), res[2 * i + 1].real.copy()) for i in range(len(batch))]

@@ -50,6 +50,7 @@ from wheelvib.excitation.roads import (
     class_value_m3,
     generate_profile,
     sample_many,
+    sample_many_into,
 )
 from wheelvib.excitation.sines import n_time_samples, time_vector
 from wheelvib.io.profiles import MeasuredProfile
@@ -366,6 +367,11 @@ def iter_random_road_inputs(
     desc = _random_description(profile, v, layout.wheelbase_m, exact)
     m = len(layout.input_names)
     arena = OutputArena(n_t * (1 + 2 * m) + 64)
+    dmax = max(off for _, off in wheel)
+    if profile.n_points <= RANDOM_WHOLE_MAX_POINTS and n_t + dmax <= profile.n_points:
+        yield from _whole_period_chunks(profile, v, groups, wheel, bounds, OutputArena(n_t + 64),
+                                        layout, desc, dt_s, n_t)  # fmt: skip
+        return
     if profile.n_points <= RANDOM_WHOLE_MAX_POINTS:
         whole = dict(zip(groups, _sample_groups(profile, list(groups)), strict=True))
         for k0, k1 in bounds:
@@ -400,6 +406,46 @@ def iter_random_road_inputs(
         yield generated_inputs(
             arena.arange_times(k0, k1, dt_s), disp, vel, layout.input_names, desc, dt_s
         )
+
+
+def _whole_period_chunks(profile, v, groups, wheel, bounds, arena, layout, desc, dt_s, n_t):
+    """The chunks of a period evaluated whole: each (track, shift, radius) group's heights
+    and slopes transformed straight into the columns of two (rows, m) arrays, a wheel's
+    column shifted by its grid offset, so that a chunk's displacements are a slice of
+    them and its velocities the slice times v in place (the same numbers as v times the
+    slopes' slice: :func:`random_road_inputs`' bit for bit). A wheel sharing its group
+    with an earlier one copies that column. The two arrays are the chunks' memory (a
+    consumer keeping one chunk keeps them: 64 bytes a sample of the period)."""
+    N, m = profile.n_points, len(wheel)
+    dmax = max(off for _, off in wheel)
+    rows = dmax + N
+    buf = np.empty(2 * rows * m)
+    D, V = buf[: rows * m].reshape(rows, m), buf[rows * m :].reshape(rows, m)
+    first: dict = {}
+    outs = []
+    for p, (key, off) in enumerate(wheel):
+        if key not in first:
+            first[key] = (p, off)
+            start = (dmax - off) * m + p  # grid point j of the group at row dmax - off + j
+            step = buf.itemsize
+            outs.append(
+                np.lib.stride_tricks.as_strided(
+                    buf[start:], shape=(2, N), strides=(rows * m * step, m * step)
+                )
+            )
+    envs = {r: enveloped_profile(profile, r) for r in {k[2] for k in first}}
+    sample_many_into([(envs[k[2]], k[1], k[0]) for k in first], outs)
+    for q, (key, off) in enumerate(wheel):
+        p, off_p = first[key]
+        if p != q:  # row dmax + i of column q is grid point i + off of the group
+            a = dmax - off_p + off
+            D[dmax : dmax + n_t, q] = D[a : a + n_t, p]
+            V[dmax : dmax + n_t, q] = V[a : a + n_t, p]
+    for k0, k1 in bounds:
+        disp, vel = D[dmax + k0 : dmax + k1], V[dmax + k0 : dmax + k1]
+        vel *= v
+        yield generated_inputs(arena.arange_times(k0, k1, dt_s), disp, vel,
+                               layout.input_names, desc, dt_s)  # fmt: skip
 
 
 def _sample_groups(profile: RandomProfile, keys) -> list[tuple[np.ndarray, np.ndarray]]:
