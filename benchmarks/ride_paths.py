@@ -7,7 +7,8 @@ Wk a_w, VDV, MTVV of every body, constant memory), the seed paper's model at dt 
 * linear ride over a sine road, an ISO 8608 random road, paving joints, a curb and a
   smooth bump (the road's inputs included, as a user runs it), and for each road its
   inputs alone (``RidePlan.road_chunks`` consumed: the split of a ride's cost between the
-  wheels' inputs and the dynamics and metrics);
+  wheels' inputs and the dynamics and metrics), and the random road's between 9 and 11 min
+  (not with ``--quick``: a period above ``RANDOM_WHOLE_MAX_POINTS``, the chirp-z blocks);
 * the same sine ride under the unilateral contact law (``contact="unilateral"``; the tyres
   never lift off on this road, so every step pays the evaluation of the law), and the
   curb under it (the rear tyres lift off once: the law's correction runs);
@@ -110,10 +111,12 @@ def bench_ride_paths(quick: bool) -> dict:
         ),
     ]
     paths += [(f"inputs only, {LABELS[k]}", inputs(ROADS[k])) for k in ROADS]
+    if not quick:  # a period above RANDOM_WHOLE_MAX_POINTS: the chirp-z blocks
+        paths.append(("inputs only, random road, 9-11 min", inputs(ROADS["random"]), 540, 660))
     rows = []
-    for name, func in paths:
+    for name, func, *durations in paths:
         func(2.0)  # compile / cache load, first touch
-        us, cpu, repeats = _slope(func, d1, d2, reps)
+        us, cpu, repeats = _slope(func, *(durations or (d1, d2)), reps)
         rows.append({"name": name, "us_per_step": us, "cpu_us_per_step": cpu, "repeats": repeats})
         print(f"  {name:42s} {us:8.3f} us/step (cpu {cpu:.3f})", flush=True)
     n1, n2 = (2_000, 6_000) if quick else (10_000, 40_000)

@@ -434,8 +434,9 @@ SAMPLE_MANY_BYTES = 1 << 25
 #: pocketfft's threads over the batch's rows; :func:`sample_many_into`, chunked: the
 #: requests shared between two threads), at most the CPUs this process may use. Each row
 #: is the same pocketfft computation on any thread, so the realisation does not depend on
-#: it (tested). Set 1 for one thread.
-FFT_WORKERS = 2
+#: it (tested). 1 by default: a second thread cut no wall time on the shared 2-core VM
+#: and cost CPU (docs/performance.md, "Random road inputs (`rnd`)").
+FFT_WORKERS = 1
 
 
 def _workers(workers: int | None) -> int:
