@@ -312,7 +312,10 @@ RANDOM_ROAD_MAX_POINTS = 1 << 23
 #: about 50 MB at 2^20 points, which put a 17-min ride above the 1-h ride's 300 MB, so the
 #: bound is 2^19). The whole-period FFT costs about a third of the chirp-z blocks per
 #: point, and the chunks are then the in-memory inputs bit for bit; longer periods take the
-#: chirp-z blocks (memory bounded by the block).
+#: chirp-z blocks (memory bounded by the block). Since task ``rnd`` the whole period is
+#: transformed straight into the chunks' columns (64 bytes a point, no other temporaries
+#: of the period's size): raising the bound would be cheaper per step than the blocks, but
+#: would change those rides' chunked numbers by round-off (docs/performance.md).
 RANDOM_WHOLE_MAX_POINTS = 1 << 19
 
 
