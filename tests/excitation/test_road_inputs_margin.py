@@ -317,14 +317,21 @@ def _with_radii(model, front, rear):
     ],
 )
 def test_chunked_whole_period_is_the_in_memory_inputs(model, radii, v, T, dt, coherence):
-    """The chunked route's period transformed straight into the chunks' columns gives the
-    in-memory inputs bit for bit, for chunks of any size."""
+    """The period transformed straight into the inputs' columns (chunked, and in memory
+    without a store) gives the store route's inputs (each group's whole arrays by
+    sample_many, then sliced: main's route) bit for bit, for chunks of any size."""
     if radii == "seated4":
         m = wv.read_model(wv.model.io.preset_path("seated4"))
     else:
         m = model if radii is None else _with_radii(model, *radii)
     p = wheels.iso8608_profile_for(m, "C", v, T, dt, 7, None, 2.0, (0.5, 80.0), coherence)
-    ref = wheels.random_road_inputs(m, p, v, T, dt)
+    ref = wheels.random_road_inputs(m, p, v, T, dt, samples={})
+    direct = wheels.random_road_inputs(m, p, v, T, dt)
+    for name in ("time_s", "displacement_m", "velocity_m_s"):
+        np.testing.assert_array_equal(getattr(direct, name), getattr(ref, name))
+    scaled = wheels.random_road_inputs(m, p, v, T, dt, scale=1.7)
+    ref_scaled = wheels.random_road_inputs(m, p, v, T, dt, samples={}, scale=1.7)
+    np.testing.assert_array_equal(scaled.velocity_m_s, ref_scaled.velocity_m_s)
     for chunk in (997, 16384):
         parts = list(wheels.iter_random_road_inputs(m, p, v, T, dt, chunk))
         for name in ("time_s", "displacement_m", "velocity_m_s"):

@@ -263,6 +263,20 @@ def random_road_inputs(
         model, profile, speed_m_s, duration_s, dt_s, layout
     )
     t = time_vector(duration_s, dt_s)
+    dmax = max(off for _, off in wheel)
+    if samples is None and n_t + dmax <= profile.n_points:
+        # no store to fill: the period straight into the record's columns (the same
+        # numbers as the group arrays' slices below, in a third of the memory)
+        D, V, dmax = _whole_period_columns(profile, wheel, n_t)
+        disp, vel = D[dmax : dmax + n_t], V[dmax : dmax + n_t]
+        vel *= v
+        if scale is not None:
+            disp *= scale
+            vel *= scale
+        return WheelInputs(time_s=t, displacement_m=disp, velocity_m_s=vel,
+                           input_names=layout.input_names,
+                           description=_random_description(profile, v, layout.wheelbase_m, exact),
+                           dt_s=dt_s)  # fmt: skip
     store = {} if samples is None else samples
     cache = {}
     missing = [key for key in groups if key not in store]
@@ -372,7 +386,7 @@ def iter_random_road_inputs(
     arena = OutputArena(n_t * (1 + 2 * m) + 64)
     dmax = max(off for _, off in wheel)
     if profile.n_points <= RANDOM_WHOLE_MAX_POINTS and n_t + dmax <= profile.n_points:
-        yield from _whole_period_chunks(profile, v, groups, wheel, bounds, OutputArena(n_t + 64),
+        yield from _whole_period_chunks(profile, v, wheel, bounds, OutputArena(n_t + 64),
                                         layout, desc, dt_s, n_t)  # fmt: skip
         return
     if profile.n_points <= RANDOM_WHOLE_MAX_POINTS:
@@ -411,14 +425,14 @@ def iter_random_road_inputs(
         )
 
 
-def _whole_period_chunks(profile, v, groups, wheel, bounds, arena, layout, desc, dt_s, n_t):
-    """The chunks of a period evaluated whole: each (track, shift, radius) group's heights
-    and slopes transformed straight into the columns of two (rows, m) arrays, a wheel's
-    column shifted by its grid offset, so that a chunk's displacements are a slice of
-    them and its velocities the slice times v in place (the same numbers as v times the
-    slopes' slice: :func:`random_road_inputs`' bit for bit). A wheel sharing its group
-    with an earlier one copies that column. The two arrays are the chunks' memory (a
-    consumer keeping one chunk keeps them: 64 bytes a sample of the period)."""
+def _whole_period_columns(profile, wheel, n_t):
+    """(D, V, dmax): each (track, shift, radius) group's heights and slopes of the whole
+    period transformed straight into the columns of two (dmax + N, m) arrays, a wheel's
+    column shifted by its grid offset (row dmax + i of wheel p's column is grid point
+    i + offset_p of its group), so that the inputs' samples are rows dmax ... dmax + n_t - 1:
+    displacements a slice, velocities the slice times v in place (the same numbers as v
+    times the slopes' slice). A wheel sharing its group with an earlier one copies that
+    column. 64 bytes a grid point; no other array of the period's size."""
     N, m = profile.n_points, len(wheel)
     dmax = max(off for _, off in wheel)
     rows = dmax + N
@@ -440,10 +454,18 @@ def _whole_period_chunks(profile, v, groups, wheel, bounds, arena, layout, desc,
     sample_many_into([(envs[k[2]], k[1], k[0]) for k in first], outs)
     for q, (key, off) in enumerate(wheel):
         p, off_p = first[key]
-        if p != q:  # row dmax + i of column q is grid point i + off of the group
+        if p != q:
             a = dmax - off_p + off
             D[dmax : dmax + n_t, q] = D[a : a + n_t, p]
             V[dmax : dmax + n_t, q] = V[a : a + n_t, p]
+    return D, V, dmax
+
+
+def _whole_period_chunks(profile, v, wheel, bounds, arena, layout, desc, dt_s, n_t):
+    """The chunks of a period evaluated whole (:func:`_whole_period_columns`: the chunks'
+    memory, which a consumer keeping one chunk keeps), :func:`random_road_inputs`' bit
+    for bit."""
+    D, V, dmax = _whole_period_columns(profile, wheel, n_t)
     for k0, k1 in bounds:
         disp, vel = D[dmax + k0 : dmax + k1], V[dmax + k0 : dmax + k1]
         vel *= v
