@@ -6,6 +6,7 @@ engineering sign exp(-j omega t). Amplitudes (what the paper uses) do not depend
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -140,6 +141,27 @@ def welch_psd(signal, dt_s: float, band_hz=(0.5, 80.0), max_segment: int = 8192)
     return f[sel], p[sel]
 
 
+@functools.cache
+def _pocketfft_r2c(nper: int):
+    """The transform :func:`scipy.fft.rfft` calls (scipy's pocketfft ``r2c``), taken
+    directly, with an ``out`` array: none of rfft's per-call checks, dispatch and output
+    allocation (about 20 us of a segment's 360 us at 13 x 8192). A private scipy module:
+    it is used only after it was found and gave rfft's result bit for bit on a test array
+    of this length (once per process and segment length); otherwise None (rfft is called)."""
+    try:
+        from scipy.fft._pocketfft import pypocketfft
+
+        r2c = pypocketfft.r2c
+        x = np.random.default_rng(0).normal(size=(2, nper))
+        out = np.empty((2, nper // 2 + 1), complex)
+        got = r2c(x, (1,), True, 0, out, 1)
+        if got is out and np.array_equal(out, scipy.fft.rfft(x, axis=-1)):
+            return r2c
+    except Exception:  # noqa: BLE001 - scipy's internals moved: call rfft
+        pass
+    return None
+
+
 @njit_exact
 def _welch_rows(a, b, k, nper, win, out):  # pragma: no cover - compiled
     """out[c, i] = win[i] (r[k + i, c] - m_c) for the segment r[k:k + nper] of the (time,
@@ -227,6 +249,8 @@ class StreamingWelch:
         self._freq: np.ndarray | None = None
         self._band = slice(0, 0)  # the bins inside band_hz (a contiguous range)
         self._rows: np.ndarray | None = None  # (channels, nper): the segment being done
+        self._r2c = None  # scipy's pocketfft transform, called directly (or None)
+        self._X: np.ndarray | None = None  # (channels, nper // 2 + 1): its output
 
     def update(self, chunk) -> None:
         """Add the next samples (shape (n,) or (n, channels))."""
@@ -284,9 +308,14 @@ class StreamingWelch:
             # rows of nper + 8 values: rows 2^k values apart fall on the same cache sets
             # (the transposing write of _welch_rows was 5x slower at nper = 8192)
             self._rows = np.empty((nc, self.nper + 8))[:, : self.nper]
+            self._r2c = _pocketfft_r2c(self.nper)
+            self._X = np.empty((nc, nf), complex)
         if NUMBA_AVAILABLE:
             _welch_rows(left, right, k, self.nper, self._win, self._rows)
-            X = scipy.fft.rfft(self._rows, n=self.nper, axis=-1)
+            if self._r2c is not None:
+                X = self._r2c(self._rows, (1,), True, 0, self._X, 1)
+            else:
+                X = scipy.fft.rfft(self._rows, n=self.nper, axis=-1)
             _welch_add(X, self._band.start, self._scale, self._sum)
         else:
             na = left.shape[0]
