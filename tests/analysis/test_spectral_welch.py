@@ -37,3 +37,26 @@ def test_direct_transform_is_rfft_bit_for_bit(monkeypatch):
             m.setattr(spectral, "_pocketfft_r2c", lambda nper: None)
             plain = _psd(x, 4_000)
         np.testing.assert_array_equal(direct, plain)
+
+
+def test_columns_are_those_columns_of_every_channel_bit_for_bit():
+    """StreamingWelch(columns=...) transforms only the chunks' chosen channels (the pass
+    costs about the same per channel): each is bit for bit that column of the PSD of all
+    channels, in the order asked; columns that select nothing are refused."""
+    import pytest
+
+    from wheelvib.analysis.spectral import StreamingWelch
+    from wheelvib.errors import ParameterError
+
+    rng = np.random.default_rng(3)
+    n = 20_001
+    x = rng.normal(size=(n, 5)) + 0.2
+    full = _psd(x, 3_000)
+    w = StreamingWelch(n, 1e-3, columns=[4, 1])
+    for i in range(0, n, 3_000):
+        w.update(x[i : i + 3_000])
+    f, p = w.result()
+    np.testing.assert_array_equal(p, full[:, [4, 1]])
+    for bad in ([5], [-1], []):
+        with pytest.raises(ParameterError, match="do not select"):
+            StreamingWelch(n, 1e-3, columns=bad).update(x[:10])

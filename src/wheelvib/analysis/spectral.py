@@ -225,9 +225,22 @@ class StreamingWelch:
     dt_s : float
     band_hz, max_segment
         As :func:`welch_psd`.
+    columns : sequence of int, optional
+        Estimate only these channels of each chunk (in this order; the result has their
+        columns): the Welch pass costs about the same per channel (the transform of each
+        channel's segments, docs/performance.md "The Welch pass"), so spectra nobody reads
+        are best not computed. Each column's PSD is bit for bit that column of the PSD of
+        all channels. None (default): every channel.
     """
 
-    def __init__(self, n_total: int, dt_s: float, band_hz=(0.5, 80.0), max_segment: int = 8192):
+    def __init__(
+        self,
+        n_total: int,
+        dt_s: float,
+        band_hz=(0.5, 80.0),
+        max_segment: int = 8192,
+        columns=None,
+    ):
         if int(n_total) < 2:
             raise InputDataError("a PSD needs at least two samples")
         if not (math.isfinite(dt_s) and dt_s > 0):
@@ -237,6 +250,7 @@ class StreamingWelch:
         self.band_hz = band_hz
         self.nper = int(min(self.n_total, max_segment))
         self.step = self.nper - self.nper // 2  # scipy's default noverlap = nper // 2
+        self.columns = None if columns is None else np.asarray(columns, dtype=np.intp).ravel()
         self._buffer: np.ndarray | None = None  # samples not yet in a finished segment
         self._buffer_start = 0  # record index of the buffer's first sample
         self._next = 0  # record index where the next segment starts
@@ -259,7 +273,15 @@ class StreamingWelch:
             self._ndim = x.ndim
         if x.shape[0] == 0:  # an empty chunk adds nothing
             return
-        x = np.ascontiguousarray(x.reshape(x.shape[0], -1))
+        x = x.reshape(x.shape[0], -1)
+        if self.columns is not None:
+            bad = (self.columns < 0) | (self.columns >= x.shape[1])
+            if bad.any() or self.columns.size == 0:
+                raise ParameterError(
+                    f"columns {self.columns.tolist()} do not select from {x.shape[1]} channels"
+                )
+            x = x[:, self.columns]  # a copy
+        x = np.ascontiguousarray(x)
         left = self._buffer if self._buffer is not None else x[:0]
         self._seen += x.shape[0]
         while self._next + self.nper <= min(self._seen, self.n_total):
@@ -332,7 +354,8 @@ class StreamingWelch:
             self._sum += p.T
 
     def result(self) -> tuple[np.ndarray, np.ndarray]:
-        """(frequency_hz, psd) as :func:`welch_psd` returns them."""
+        """(frequency_hz, psd) as :func:`welch_psd` returns them (psd: the ``columns``
+        only, when given)."""
         if self._count == 0:
             raise InputDataError(
                 f"a PSD needs {self.nper} samples; {self._seen} of {self.n_total} were given"
