@@ -337,3 +337,23 @@ def test_chunked_whole_period_is_the_in_memory_inputs(model, radii, v, T, dt, co
         for name in ("time_s", "displacement_m", "velocity_m_s"):
             got = np.concatenate([getattr(c, name) for c in parts])
             np.testing.assert_array_equal(got, getattr(ref, name))
+
+
+def test_without_the_private_transform_the_public_irfft(monkeypatch, model):
+    """scipy's private pocketfft found and checked once per process; without it (another
+    scipy) irfft and copies give the same inputs."""
+    assert roads._pocketfft_c2r() is not None  # this scipy: checked bit for bit on use
+    p = wheels.iso8608_profile_for(
+        model, "C", 1.0, 2.0, 1e-3, 3, None, 2.0, (0.5, 80.0), "isotropic"
+    )
+    ref = wheels.random_road_inputs(model, p, 1.0, 2.0, 1e-3)
+    parts = list(wheels.iter_random_road_inputs(model, p, 1.0, 2.0, 1e-3, 777))
+    monkeypatch.setattr(roads, "_pocketfft_c2r", lambda: None)
+    for x in (wheels.random_road_inputs(model, p, 1.0, 2.0, 1e-3),
+              wheels.random_road_inputs(model, p, 1.0, 2.0, 1e-3, samples={})):  # fmt: skip
+        np.testing.assert_array_equal(x.displacement_m, ref.displacement_m)
+        np.testing.assert_array_equal(x.velocity_m_s, ref.velocity_m_s)
+    again = list(wheels.iter_random_road_inputs(model, p, 1.0, 2.0, 1e-3, 777))
+    for a, b in zip(parts, again, strict=True):
+        np.testing.assert_array_equal(a.displacement_m, b.displacement_m)
+        np.testing.assert_array_equal(a.velocity_m_s, b.velocity_m_s)

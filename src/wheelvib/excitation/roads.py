@@ -48,6 +48,7 @@ independent for short ones.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import threading
@@ -58,11 +59,6 @@ import scipy.fft
 import scipy.special
 
 from wheelvib.errors import ParameterError
-
-try:  # the transform of scipy.fft.irfft, called with an output array (_irfft_rows_over)
-    from scipy.fft._pocketfft import pypocketfft as _pocketfft
-except ImportError:  # pragma: no cover - another scipy
-    _pocketfft = None
 
 #: Reference spatial frequency n0 [cycles/m] (ISO 8608:2016, 5.3).
 N0_CYCLES_PER_M = 0.1
@@ -359,7 +355,7 @@ def sample_many_into(requests, outs, workers: int | None = None) -> None:
     if not requests:
         return
     N = requests[0][0].n_points
-    if _pocketfft is None or any(p.n_points != N for p, _, _ in requests):
+    if _pocketfft_c2r() is None or any(p.n_points != N for p, _, _ in requests):
         for (h, dh), out in zip(sample_many(requests), outs, strict=True):
             out[0], out[1] = h, dh
         return
@@ -381,6 +377,7 @@ def _sample_into(requests, outs) -> None:
     X = np.empty((2, nb), dtype=complex)
     n = requests[0][0].n_cycles_per_m
     tw = 2j * np.pi * n
+    c2r = _pocketfft_c2r()
     written = 0  # X[:, :written] may hold an earlier request's lines
     for (p, shift_m, track), out in zip(requests, outs, strict=True):
         # sample_many's row: its lines up to the band's end (every line if shifted), +0 above
@@ -396,7 +393,35 @@ def _sample_into(requests, outs) -> None:
         elif written > width:
             X[:, width:written] = 0.0
         written = max(written, width)
-        _pocketfft.c2r(X, (1,), N, False, 2, out, 1)
+        c2r(X, (1,), N, False, 2, out, 1)
+
+
+@functools.cache
+def _pocketfft_c2r():
+    """The transform :func:`scipy.fft.irfft` calls (scipy's pocketfft ``c2r``, the norm of
+    irfft), taken directly with an output array: a private scipy module, used only after
+    it was found and gave irfft's numbers bit for bit, once per process, into a strided
+    output and over its own input, for an even and an odd length; otherwise None (the
+    callers use irfft and copy)."""
+    try:
+        from scipy.fft._pocketfft import pypocketfft
+
+        c2r = pypocketfft.c2r
+        rng = np.random.default_rng(0)
+        for N in (270, 135):
+            X = rng.normal(size=(2, N // 2 + 1)) + 1j * rng.normal(size=(2, N // 2 + 1))
+            ref = scipy.fft.irfft(X, n=N, axis=-1)
+            cols = np.full((N, 3), np.nan)
+            if c2r(X, (1,), N, False, 2, cols[:, ::2].T, 1) is None:
+                return None
+            over = X.copy()
+            c2r(over, (1,), N, False, 2, over.view(np.float64)[:, :N], 1)
+            if not (np.array_equal(cols[:, ::2].T, ref)
+                    and np.array_equal(over.view(np.float64)[:, :N], ref)):  # fmt: skip
+                return None
+        return c2r
+    except Exception:  # noqa: BLE001 - scipy's internals moved: irfft is called
+        return None
 
 
 def _irfft_rows_over(X: np.ndarray, N: int, workers: int) -> np.ndarray:
@@ -406,14 +431,11 @@ def _irfft_rows_over(X: np.ndarray, N: int, workers: int) -> np.ndarray:
     pages, not two (first touching memory is dear on the 2-core VM, docs/performance.md).
     pocketfft copies a row's input to its work buffer before it writes that row's output,
     and no row's output overlaps another row's input, so the numbers are those of irfft
-    (tested). Without scipy's private ``pypocketfft`` (another scipy), ``irfft`` itself."""
-    out = X.view(np.float64)[:, :N]
-    if _pocketfft is not None:
-        try:
-            return _pocketfft.c2r(X, (X.ndim - 1,), N, False, 2, out, workers)
-        except (TypeError, ValueError, RuntimeError):  # another signature: the public call
-            pass
-    return scipy.fft.irfft(X, n=N, axis=-1, workers=workers)
+    (tested). Without scipy's private ``pypocketfft`` (:func:`_pocketfft_c2r`), irfft."""
+    c2r = _pocketfft_c2r()
+    if c2r is None:
+        return scipy.fft.irfft(X, n=N, axis=-1, workers=workers)
+    return c2r(X, (X.ndim - 1,), N, False, 2, X.view(np.float64)[:, :N], workers)
 
 
 def _spectra_to(p: RandomProfile, width: int) -> np.ndarray:
