@@ -263,7 +263,7 @@ def random_road_inputs(
         model, profile, speed_m_s, duration_s, dt_s, layout
     )
     t = time_vector(duration_s, dt_s)
-    dmax = max(off for _, off in wheel)
+    dmax = max((off for _, off in wheel), default=0)
     if samples is None and n_t + dmax <= profile.n_points:
         # no store to fill: the period straight into the record's columns (the same
         # numbers as the group arrays' slices below, in a third of the memory)
@@ -384,7 +384,7 @@ def iter_random_road_inputs(
     desc = _random_description(profile, v, layout.wheelbase_m, exact)
     m = len(layout.input_names)
     arena = OutputArena(n_t * (1 + 2 * m) + 64)
-    dmax = max(off for _, off in wheel)
+    dmax = max((off for _, off in wheel), default=0)
     if profile.n_points <= RANDOM_WHOLE_MAX_POINTS and n_t + dmax <= profile.n_points:
         yield from _whole_period_chunks(profile, v, wheel, bounds, OutputArena(n_t + 64),
                                         layout, desc, dt_s, n_t)  # fmt: skip
@@ -434,7 +434,7 @@ def _whole_period_columns(profile, wheel, n_t):
     times the slopes' slice). A wheel sharing its group with an earlier one copies that
     column. 64 bytes a grid point; no other array of the period's size."""
     N, m = profile.n_points, len(wheel)
-    dmax = max(off for _, off in wheel)
+    dmax = max((off for _, off in wheel), default=0)
     rows = dmax + N
     buf = np.empty(2 * rows * m)
     D, V = buf[: rows * m].reshape(rows, m), buf[rows * m :].reshape(rows, m)
