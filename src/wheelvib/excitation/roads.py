@@ -48,7 +48,10 @@ independent for short ones.
 
 from __future__ import annotations
 
+import functools
 import math
+import os
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -292,7 +295,7 @@ class RandomProfile:
         }
 
 
-def sample_many(requests) -> list[tuple[np.ndarray, np.ndarray]]:
+def sample_many(requests, workers: int | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
     """:meth:`RandomProfile.sample` of several ``(profile, shift_m, track)`` requests (the
     profiles of one period and grid: a road's tracks and footprint radii), bit for bit.
 
@@ -300,7 +303,9 @@ def sample_many(requests) -> list[tuple[np.ndarray, np.ndarray]]:
     pocketfft transforms rows in SIMD lanes with the operations of one row at a time (the
     same numbers, tested), and one large buffer in place of two fresh arrays per
     transform is most of the saving where first touching memory is dear (a random road's
-    inputs: 0.22 -> 0.13 us/step on the 2-core VM, docs/performance.md)."""
+    inputs: 0.22 -> 0.13 us/step on the 2-core VM, docs/performance.md). ``workers``:
+    threads of the batched transform (default :data:`FFT_WORKERS`); each row is the same
+    pocketfft call on either thread, so the numbers do not depend on it (tested)."""
     requests = list(requests)
     if not requests:
         return []
@@ -311,13 +316,17 @@ def sample_many(requests) -> list[tuple[np.ndarray, np.ndarray]]:
     per = max(1, SAMPLE_MANY_BYTES // (2 * nb * 16))  # requests a batch (its spectra)
     if per < len(requests):
         return [got for i in range(0, len(requests), per)
-                for got in sample_many(requests[i : i + per])]  # fmt: skip
+                for got in sample_many(requests[i : i + per], workers)]  # fmt: skip
     # Without a shift, the lines above the band are +0 in sample() (zeros times N / 2 and
     # times j 2 pi n): irfft pads a shorter input with +0, so only the lines up to the
     # band's end are written. A shift keeps every line (0 exp(j phi) may be -0).
     top = max(p.k_first + p.band_spectra.shape[1] for p, _, _ in requests)
     width = nb if any(shift != 0.0 for _, shift, _ in requests) else min(nb, top)
-    X = np.empty((2 * len(requests), width), dtype=complex)
+    # the lines above ``width`` are the +0 irfft would pad with, written here: irfft's
+    # padding (scipy's ``_fix_shape``) copied the spectra into fresh zeroed pages, which
+    # cost more than the transforms (docs/performance.md, "Random road inputs")
+    X = np.empty((2 * len(requests), nb), dtype=complex)
+    X[:, width:] = 0.0
     full: dict[int, np.ndarray] = {}
     tw = (2j * np.pi * requests[0][0].n_cycles_per_m)[:width]
     for r, (p, shift_m, track) in enumerate(requests):
@@ -326,10 +335,107 @@ def sample_many(requests) -> list[tuple[np.ndarray, np.ndarray]]:
         c = full[id(p)][track]
         if shift_m != 0.0:
             c = c * np.exp(2j * np.pi * p.n_cycles_per_m * shift_m)
-        np.multiply(c, N / 2.0, out=X[2 * r])
-        np.multiply(X[2 * r], tw, out=X[2 * r + 1])
-    hd = scipy.fft.irfft(X, n=N, axis=-1, overwrite_x=True)
+        np.multiply(c, N / 2.0, out=X[2 * r, :width])
+        np.multiply(X[2 * r, :width], tw, out=X[2 * r + 1, :width])
+    hd = _irfft_rows_over(X, N, _workers(workers))
     return [(hd[2 * r], hd[2 * r + 1]) for r in range(len(requests))]
+
+
+def sample_many_into(requests, outs, workers: int | None = None) -> None:
+    """:func:`sample_many` of ``(profile, shift_m, track)`` requests of one period, each
+    request's (heights, slopes) written into ``outs[i]``, a float64 view of shape (2, N)
+    with any strides (the columns of a chunked ride's inputs), bit for bit: the spectra of
+    every row are :func:`sample_many`'s and each is transformed by the same pocketfft call,
+    a request at a time through a reused work array of two rows (the whole period's
+    spectra of a ride are never held at once). ``workers`` (default :data:`FFT_WORKERS`):
+    threads, each with its own work array and requests (pocketfft releases the GIL; each
+    call's numbers do not depend on the thread). Without scipy's private ``pypocketfft``,
+    :func:`sample_many`'s rows are copied in."""
+    requests, outs = list(requests), list(outs)
+    if not requests:
+        return
+    N = requests[0][0].n_points
+    if _pocketfft_c2r() is None or any(p.n_points != N for p, _, _ in requests):
+        for (h, dh), out in zip(sample_many(requests), outs, strict=True):
+            out[0], out[1] = h, dh
+        return
+    if _workers(workers) < 2 or len(requests) < 2:
+        _sample_into(requests, outs)
+        return
+    other = threading.Thread(target=_sample_into, args=(requests[1::2], outs[1::2]))
+    other.start()
+    try:
+        _sample_into(requests[::2], outs[::2])
+    finally:
+        other.join()
+
+
+def _sample_into(requests, outs) -> None:
+    """:func:`sample_many_into`'s loop on one thread (one work array)."""
+    N = requests[0][0].n_points
+    nb = N // 2 + 1
+    X = np.empty((2, nb), dtype=complex)
+    n = requests[0][0].n_cycles_per_m
+    tw = 2j * np.pi * n
+    c2r = _pocketfft_c2r()
+    written = 0  # X[:, :written] may hold an earlier request's lines
+    for (p, shift_m, track), out in zip(requests, outs, strict=True):
+        # sample_many's row: its lines up to the band's end (every line if shifted), +0 above
+        top = min(nb, p.k_first + p.band_spectra.shape[1])
+        width = nb if shift_m != 0.0 else top
+        c = _spectra_to(p, width)[track]
+        if shift_m != 0.0:
+            c = c * np.exp(2j * np.pi * p.n_cycles_per_m * shift_m)
+        np.multiply(c, N / 2.0, out=X[0, :width])
+        np.multiply(X[0, :width], tw[:width], out=X[1, :width])
+        if not written:
+            X[:, width:] = 0.0
+        elif written > width:
+            X[:, width:written] = 0.0
+        written = max(written, width)
+        c2r(X, (1,), N, False, 2, out, 1)
+
+
+@functools.cache
+def _pocketfft_c2r():
+    """The transform :func:`scipy.fft.irfft` calls (scipy's pocketfft ``c2r``, the norm of
+    irfft), taken directly with an output array: a private scipy module, used only after
+    it was found and gave irfft's numbers bit for bit, once per process, into a strided
+    output and over its own input, for an even and an odd length; otherwise None (the
+    callers use irfft and copy)."""
+    try:
+        from scipy.fft._pocketfft import pypocketfft
+
+        c2r = pypocketfft.c2r
+        rng = np.random.default_rng(0)
+        for N in (270, 135):
+            X = rng.normal(size=(2, N // 2 + 1)) + 1j * rng.normal(size=(2, N // 2 + 1))
+            ref = scipy.fft.irfft(X, n=N, axis=-1)
+            cols = np.full((N, 3), np.nan)
+            if c2r(X, (1,), N, False, 2, cols[:, ::2].T, 1) is None:
+                return None
+            over = X.copy()
+            c2r(over, (1,), N, False, 2, over.view(np.float64)[:, :N], 1)
+            if not (np.array_equal(cols[:, ::2].T, ref)
+                    and np.array_equal(over.view(np.float64)[:, :N], ref)):  # fmt: skip
+                return None
+        return c2r
+    except Exception:  # noqa: BLE001 - scipy's internals moved: irfft is called
+        return None
+
+
+def _irfft_rows_over(X: np.ndarray, N: int, workers: int) -> np.ndarray:
+    """``scipy.fft.irfft(X, n=N, axis=-1)`` of the rows of ``X`` (C-ordered, N // 2 + 1
+    columns), written over ``X``: the same pocketfft call (``c2r``, the norm of irfft) with
+    its output given as the rows' first N doubles, so the period takes one buffer of fresh
+    pages, not two (first touching memory is dear on the 2-core VM, docs/performance.md).
+    pocketfft copies a row's input to its work buffer before it writes that row's output,
+    and no row's output overlaps another row's input, so the numbers are those of irfft
+    (tested). Without scipy's private ``pypocketfft`` (:func:`_pocketfft_c2r`), irfft."""
+    c2r = _pocketfft_c2r()
+    if c2r is None:
+        return scipy.fft.irfft(X, n=N, axis=-1, workers=workers)
+    return c2r(X, (X.ndim - 1,), N, False, 2, X.view(np.float64)[:, :N], workers)
 
 
 def _spectra_to(p: RandomProfile, width: int) -> np.ndarray:
@@ -345,6 +451,24 @@ def _spectra_to(p: RandomProfile, width: int) -> np.ndarray:
 #: requests of a chunked ride's whole period of 2^19 points; longer in-memory periods are
 #: transformed a request at a time, as :meth:`RandomProfile.sample` does).
 SAMPLE_MANY_BYTES = 1 << 25
+
+#: Threads of a random road's whole-period transforms (:func:`sample_many`, in memory:
+#: pocketfft's threads over the batch's rows; :func:`sample_many_into`, chunked: the
+#: requests shared between two threads), at most the CPUs this process may use. Each row
+#: is the same pocketfft computation on any thread, so the realisation does not depend on
+#: it (tested). 1 by default: a second thread cut no wall time on the shared 2-core VM
+#: and cost CPU (docs/performance.md, "Random road inputs (`rnd`)").
+FFT_WORKERS = 1
+
+
+def _workers(workers: int | None) -> int:
+    """``workers``, or :data:`FFT_WORKERS`, bounded by the CPUs available (at least 1)."""
+    want = FFT_WORKERS if workers is None else workers
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # not on Linux
+        cpus = os.cpu_count() or 1
+    return max(1, min(int(want), cpus))
 
 
 def _cis(theta: np.ndarray) -> np.ndarray:
@@ -458,6 +582,75 @@ class BlockSampler:
         return out[0], out[1]
 
 
+class MultiBlockSampler:
+    """:meth:`BlockSampler.sample` of several ``(profile, track, shift_m)`` requests at once
+    (a road's tracks and footprint radii: profiles of one period, grid and band), bit for
+    bit.
+
+    What the requests share is computed once: the chirp kernel and its FFT, the phase
+    factors w^{(k0+l) start} of a block. Each request's two rows (heights, slopes) fill
+    pocketfft's SIMD lanes in one transform and one inverse (the same numbers as one row at
+    a time, tested), in one work array of 2 x L values (L >= lines + block) kept from block
+    to block. Batching more rows (for a second thread) would hold 2 x L values more a
+    request, which a 27-min ride's chunked memory test does not allow
+    (tests/test_ride_streaming.py)."""
+
+    def __init__(self, requests) -> None:
+        self.requests = list(requests)
+        if not self.requests:
+            raise ParameterError("no profile to sample")
+        first = self.requests[0][0]
+        shape = (first.n_points, first.k_first, first.band_spectra.shape[1])
+        for p, _, _ in self.requests:
+            if (p.n_points, p.k_first, p.band_spectra.shape[1]) != shape:
+                raise ParameterError("the profiles of one batch need one period, grid and band")
+        self._one = BlockSampler(first)
+        self._per = 1  # requests a transform
+        self._rows = np.empty((0, 0), dtype=complex)
+
+    def sample(self, start: int, count: int) -> list[tuple[np.ndarray, np.ndarray]]:
+        """[(h, dh/dx)] at grid points start ... start + count - 1, one pair per request
+        (:meth:`BlockSampler.sample` of each)."""
+        if count < 1:
+            raise ParameterError(f"block length must be >= 1, got {count!r}")
+        one = self._one
+        L, V, outer = one._kernel_fft(int(count))
+        K = one.K
+        if self._rows.shape != (2 * self._per, L):
+            self._rows = np.empty((2 * self._per, L), dtype=complex)
+        s0 = np.int64(int(start) % one.N)
+        phase = np.empty(K, dtype=complex)
+        for b0 in range(0, K, _LINE_BLOCK):  # w^{(k0+l) start}, phases reduced modulo N
+            b1 = min(K, b0 + _LINE_BLOCK)
+            r = np.arange(one.k0 + b0, one.k0 + b1, dtype=np.int64)
+            r *= s0
+            r %= np.int64(one.N)
+            phase[b0:b1] = _cis(r * (2.0 * np.pi / one.N))
+        out = []
+        for g0 in range(0, len(self.requests), self._per):
+            batch = self.requests[g0 : g0 + self._per]
+            U = self._rows[: 2 * len(batch)]
+            for i, (p, track, shift_m) in enumerate(batch):
+                for b0 in range(0, K, _LINE_BLOCK):  # BlockSampler.sample's a_l
+                    b1 = min(K, b0 + _LINE_BLOCK)
+                    seg = U[2 * i, b0:b1]
+                    np.multiply(phase[b0:b1], p.band_spectra[track, b0:b1], out=seg)
+                    seg *= one._chirp_l[b0:b1]
+                    two_pi_n = one._two_pi_n(b0, b1)
+                    if shift_m != 0.0:
+                        seg *= _cis(two_pi_n * shift_m)
+                    U[2 * i + 1, b0:b1] = seg
+                    U[2 * i + 1, b0:b1] *= 1j * two_pi_n  # d/dx: each line times j 2 pi n_k
+            U[:, K:] = 0.0
+            U = scipy.fft.fft(U, axis=-1, overwrite_x=True)  # in place
+            U *= V
+            U = scipy.fft.ifft(U, axis=-1, overwrite_x=True)
+            res = U[:, :count]
+            res *= outer
+            out += [(res[2 * i].real.copy(), res[2 * i + 1].real.copy()) for i in range(len(batch))]
+        return out
+
+
 #: Lines drawn per call of the random generator while building a profile (bounds memory).
 _DRAW_BLOCK = 1 << 18
 #: Lines whose amplitude and coherence are computed at once (bounds the temporaries).
@@ -487,6 +680,32 @@ def _draw_band(rng: np.random.Generator, n_total: int, k0: int, k1: int, high: f
         if lo < hi:
             kept.append(block[lo - b0 : hi - b0].copy())
     return np.concatenate(kept) if kept else np.zeros(0)
+
+
+#: Lines of one bound of :func:`_same_phase`.
+_COHERENCE_GROUP = 32
+
+
+def _same_phase(n, pick, track_width_m: float, coherence: str, waviness: float) -> np.ndarray:
+    """``pick < track_coherence(n, ...)`` for ascending ``n`` (the left track's lines that
+    take the right track's phase), the coherence evaluated only where that can hold.
+
+    rho(n) = 2 (z/2)^nu K_nu(z) / Gamma(nu) decreases with z = 2 pi n B
+    (d/dz z^nu K_nu(z) = -z^nu K_{nu-1}(z) < 0), so rho at the first line of a group of
+    :data:`_COHERENCE_GROUP` lines bounds the group's (with a margin of 1e-9, far above the
+    rounding of K_nu): a line whose draw is above the bound is not coherent, and the others
+    are compared with their own rho, computed element by element as over the whole band
+    (the same numbers, tested). The Bessel function was half a random profile's cost; few
+    lines need it (rho < 0.02 above z = 5 while the draws are uniform on [0, 1))."""
+    if coherence != "isotropic":
+        return pick < track_coherence(n, track_width_m, coherence, waviness)
+    G = _COHERENCE_GROUP
+    bound = np.repeat(track_coherence(n[::G], track_width_m, coherence, waviness), G)
+    cand = np.flatnonzero(pick < bound[: n.size] * (1.0 + 1e-9) + np.finfo(float).tiny)
+    same = np.zeros(n.size, dtype=bool)
+    if cand.size:
+        same[cand] = pick[cand] < track_coherence(n[cand], track_width_m, coherence, waviness)
+    return same
 
 
 def generate_profile(
@@ -577,11 +796,10 @@ def generate_profile(
         sl = slice(b0, b0 + _LINE_BLOCK)
         nb = n[sl]
         amp = np.sqrt(2.0 * displacement_psd(nb, gd_n0_m3, waviness) / period)
-        rho = track_coherence(nb, track_width_m, coherence, waviness)
         # Partial coherence with exact line power on both tracks: line k of the left track
         # takes the right track's phase with probability rho(n_k), else an independent
         # phase, so that E[c_left c_right*] = rho Gd dn: the cross-spectrum of the model.
-        same = pick[sl] < rho
+        same = _same_phase(nb, pick[sl], track_width_m, coherence, waviness)
         phase_left = np.where(same, phase_right[sl], phase_other[sl])
         spectra[0, sl] = amp * np.exp(1j * phase_right[sl])
         spectra[1, sl] = amp * np.exp(1j * phase_left)

@@ -45,11 +45,12 @@ from wheelvib.excitation.enveloping import (
 from wheelvib.excitation.events import RoadEvent, exact_centre_path
 from wheelvib.excitation.roads import (
     DEFAULT_WAVINESS,
-    BlockSampler,
+    MultiBlockSampler,
     RandomProfile,
     class_value_m3,
     generate_profile,
     sample_many,
+    sample_many_into,
 )
 from wheelvib.excitation.sines import n_time_samples, time_vector
 from wheelvib.io.profiles import MeasuredProfile
@@ -262,6 +263,20 @@ def random_road_inputs(
         model, profile, speed_m_s, duration_s, dt_s, layout
     )
     t = time_vector(duration_s, dt_s)
+    dmax = max((off for _, off in wheel), default=0)
+    if samples is None and n_t + dmax <= profile.n_points:
+        # no store to fill: the period straight into the record's columns (the same
+        # numbers as the group arrays' slices below, in a third of the memory)
+        D, V, dmax = _whole_period_columns(profile, wheel, n_t)
+        disp, vel = D[dmax : dmax + n_t], V[dmax : dmax + n_t]
+        vel *= v
+        if scale is not None:
+            disp *= scale
+            vel *= scale
+        return WheelInputs(time_s=t, displacement_m=disp, velocity_m_s=vel,
+                           input_names=layout.input_names,
+                           description=_random_description(profile, v, layout.wheelbase_m, exact),
+                           dt_s=dt_s)  # fmt: skip
     store = {} if samples is None else samples
     cache = {}
     missing = [key for key in groups if key not in store]
@@ -311,7 +326,10 @@ RANDOM_ROAD_MAX_POINTS = 1 << 23
 #: about 50 MB at 2^20 points, which put a 17-min ride above the 1-h ride's 300 MB, so the
 #: bound is 2^19). The whole-period FFT costs about a third of the chirp-z blocks per
 #: point, and the chunks are then the in-memory inputs bit for bit; longer periods take the
-#: chirp-z blocks (memory bounded by the block).
+#: chirp-z blocks (memory bounded by the block). Since task ``rnd`` the whole period is
+#: transformed straight into the chunks' columns (64 bytes a point, no other temporaries
+#: of the period's size): raising the bound would be cheaper per step than the blocks, but
+#: would change those rides' chunked numbers by round-off (docs/performance.md).
 RANDOM_WHOLE_MAX_POINTS = 1 << 19
 
 
@@ -366,6 +384,11 @@ def iter_random_road_inputs(
     desc = _random_description(profile, v, layout.wheelbase_m, exact)
     m = len(layout.input_names)
     arena = OutputArena(n_t * (1 + 2 * m) + 64)
+    dmax = max((off for _, off in wheel), default=0)
+    if profile.n_points <= RANDOM_WHOLE_MAX_POINTS and n_t + dmax <= profile.n_points:
+        yield from _whole_period_chunks(profile, v, wheel, bounds, OutputArena(n_t + 64),
+                                        layout, desc, dt_s, n_t)  # fmt: skip
+        return
     if profile.n_points <= RANDOM_WHOLE_MAX_POINTS:
         whole = dict(zip(groups, _sample_groups(profile, list(groups)), strict=True))
         for k0, k1 in bounds:
@@ -382,21 +405,72 @@ def iter_random_road_inputs(
             yield generated_inputs(arena.arange_times(k0, k1, dt_s), disp, vel,
                                    layout.input_names, desc, dt_s)  # fmt: skip
         return
-    samplers = {r: BlockSampler(enveloped_profile(profile, r)) for r in {k[2] for k in groups}}
-    K = next(iter(samplers.values())).K
+    keys = list(groups)
+    envs = {r: enveloped_profile(profile, r) for r in {k[2] for k in keys}}
+    sampler = MultiBlockSampler([(envs[k[2]], k[0], k[1]) for k in keys])
+    K = int(profile.band_spectra.shape[1])
     block = int(min(RANDOM_BLOCK_MAX_POINTS, max(RANDOM_BLOCK_POINTS, K // 2)))
-    grids = {key: _GridBlocks(samplers[key[2]], key[0], key[1], block) for key in groups}
+    grid = _GridBlocks(sampler, block)
+    row = {key: i for i, key in enumerate(keys)}
     for k0, k1 in bounds:
-        cache = {key: g.get(k0, k1 + groups[key]) for key, g in grids.items()}
+        grid.drop_before(k0)
         disp = arena.empty((k1 - k0, m))
         vel = arena.empty((k1 - k0, m))
         for p, (key, off) in enumerate(wheel):
-            h, dh = cache[key]
-            disp[:, p] = h[off : off + k1 - k0]
-            np.multiply(dh[off : off + k1 - k0], v, out=vel[:, p])
+            h, dh = grid.get(row[key], k0 + off, k1 + off)
+            disp[:, p] = h
+            np.multiply(dh, v, out=vel[:, p])
         yield generated_inputs(
             arena.arange_times(k0, k1, dt_s), disp, vel, layout.input_names, desc, dt_s
         )
+
+
+def _whole_period_columns(profile, wheel, n_t):
+    """(D, V, dmax): each (track, shift, radius) group's heights and slopes of the whole
+    period transformed straight into the columns of two (dmax + N, m) arrays, a wheel's
+    column shifted by its grid offset (row dmax + i of wheel p's column is grid point
+    i + offset_p of its group), so that the inputs' samples are rows dmax ... dmax + n_t - 1:
+    displacements a slice, velocities the slice times v in place (the same numbers as v
+    times the slopes' slice). A wheel sharing its group with an earlier one copies that
+    column. 64 bytes a grid point; no other array of the period's size."""
+    N, m = profile.n_points, len(wheel)
+    dmax = max((off for _, off in wheel), default=0)
+    rows = dmax + N
+    buf = np.empty(2 * rows * m)
+    D, V = buf[: rows * m].reshape(rows, m), buf[rows * m :].reshape(rows, m)
+    first: dict = {}
+    outs = []
+    for p, (key, off) in enumerate(wheel):
+        if key not in first:
+            first[key] = (p, off)
+            start = (dmax - off) * m + p  # grid point j of the group at row dmax - off + j
+            step = buf.itemsize
+            outs.append(
+                np.lib.stride_tricks.as_strided(
+                    buf[start:], shape=(2, N), strides=(rows * m * step, m * step)
+                )
+            )
+    envs = {r: enveloped_profile(profile, r) for r in {k[2] for k in first}}
+    sample_many_into([(envs[k[2]], k[1], k[0]) for k in first], outs)
+    for q, (key, off) in enumerate(wheel):
+        p, off_p = first[key]
+        if p != q:
+            a = dmax - off_p + off
+            D[dmax : dmax + n_t, q] = D[a : a + n_t, p]
+            V[dmax : dmax + n_t, q] = V[a : a + n_t, p]
+    return D, V, dmax
+
+
+def _whole_period_chunks(profile, v, wheel, bounds, arena, layout, desc, dt_s, n_t):
+    """The chunks of a period evaluated whole (:func:`_whole_period_columns`: the chunks'
+    memory, which a consumer keeping one chunk keeps), :func:`random_road_inputs`' bit
+    for bit."""
+    D, V, dmax = _whole_period_columns(profile, wheel, n_t)
+    for k0, k1 in bounds:
+        disp, vel = D[dmax + k0 : dmax + k1], V[dmax + k0 : dmax + k1]
+        vel *= v
+        yield generated_inputs(arena.arange_times(k0, k1, dt_s), disp, vel,
+                               layout.input_names, desc, dt_s)  # fmt: skip
 
 
 def _sample_groups(profile: RandomProfile, keys) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -407,25 +481,37 @@ def _sample_groups(profile: RandomProfile, keys) -> list[tuple[np.ndarray, np.nd
 
 
 class _GridBlocks:
-    """Grid values of one track, evaluated once each in aligned blocks of ``block`` points
-    (so that front and rear wheels read the very same numbers) and dropped once passed."""
+    """Grid values of every (track, shift, radius) request of a :class:`MultiBlockSampler`,
+    evaluated once each in aligned blocks of ``block`` points, all requests together (so
+    that front and rear wheels read the very same numbers) and dropped once passed."""
 
-    def __init__(self, sampler, track: int, shift_m: float, block: int) -> None:
-        self.sampler, self.track, self.shift_m = sampler, track, shift_m
+    def __init__(self, sampler: MultiBlockSampler, block: int) -> None:
+        self.sampler = sampler
         self.block = max(2, int(block))
-        self._blocks: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._blocks: dict[int, list[tuple[np.ndarray, np.ndarray]]] = {}
 
-    def get(self, j0: int, j1: int) -> tuple[np.ndarray, np.ndarray]:
+    def drop_before(self, j: int) -> None:
+        """Forget the blocks wholly before grid point ``j``."""
+        for b in [b for b in self._blocks if b < j // self.block]:
+            del self._blocks[b]
+
+    def get(self, i: int, j0: int, j1: int) -> tuple[np.ndarray, np.ndarray]:
+        """(h, dh/dx) of request ``i`` at grid points j0 ... j1 - 1 (views within a block)."""
         B = self.block
         b0, b1 = j0 // B, (j1 - 1) // B
-        for b in [b for b in self._blocks if b < b0]:
-            del self._blocks[b]
         for b in range(b0, b1 + 1):
             if b not in self._blocks:
-                self._blocks[b] = self.sampler.sample(b * B, B, self.track, self.shift_m)
-        h = np.concatenate([self._blocks[b][0] for b in range(b0, b1 + 1)])
-        dh = np.concatenate([self._blocks[b][1] for b in range(b0, b1 + 1)])
-        return h[j0 - b0 * B : j1 - b0 * B], dh[j0 - b0 * B : j1 - b0 * B]
+                self._blocks[b] = self.sampler.sample(b * B, B)
+        parts = [
+            (self._blocks[b][i], max(j0 - b * B, 0), min(j1 - b * B, B)) for b in range(b0, b1 + 1)
+        ]
+        if len(parts) == 1:
+            (h, dh), a, e = parts[0]
+            return h[a:e], dh[a:e]
+        return (
+            np.concatenate([h[a:e] for (h, _), a, e in parts]),
+            np.concatenate([dh[a:e] for (_, dh), a, e in parts]),
+        )
 
 
 def iso8608_profile_for(
