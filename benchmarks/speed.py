@@ -299,6 +299,56 @@ def bench_scaling(quick: bool) -> dict:
 
 
 # ----------------------------------------------------------------------------- batch
+def _batch_time_split(stack, chunks, cs: int, reps: int = 3) -> dict:
+    """Where ``batch_ride_metrics``'s time goes (us per configuration-step, 13 bodies
+    weighted, median of ``reps``): the whole call, the lanes kernel alone on all threads
+    and on one (``numba.set_num_threads(1)``; wall and CPU), and the rest (maps, initial
+    state, time-step check, metrics: the call minus the kernel). The kernel is timed by
+    wrapping ``_LaneRun.advance`` (the call that runs it) for the duration of the calls."""
+    from wheelvib.analysis import batch_time
+
+    try:
+        import numba
+    except ImportError:  # pragma: no cover - the pure-Python fallback: no threads to split
+        numba = None
+    orig = batch_time._LaneRun.advance
+    kernel: list[tuple[float, float]] = []
+
+    def timed_advance(self, *args):
+        t0, c0 = time.perf_counter(), time.process_time()
+        orig(self, *args)
+        kernel.append((time.perf_counter() - t0, time.process_time() - c0))
+
+    rows: dict[str, list[float]] = {}
+    batch_time._LaneRun.advance = timed_advance
+    try:
+        for _ in range(reps):
+            for threads in ("all", "one"):
+                old = numba.get_num_threads() if numba else 1
+                if numba and threads == "one":
+                    numba.set_num_threads(1)
+                kernel.clear()
+                t0, c0 = time.perf_counter(), time.process_time()
+                batch_time.batch_ride_metrics(stack, chunks, x0="static")
+                wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+                if numba:
+                    numba.set_num_threads(old)
+                kw, kc = (sum(k[i] for k in kernel) for i in (0, 1))
+                for key, val in (
+                    (f"total_wall_{threads}", wall),
+                    (f"total_cpu_{threads}", cpu),
+                    (f"kernel_wall_{threads}", kw),
+                    (f"kernel_cpu_{threads}", kc),
+                    (f"outside_kernel_wall_{threads}", wall - kw),
+                ):
+                    rows.setdefault(key, []).append(val / cs * 1e6)
+    finally:
+        batch_time._LaneRun.advance = orig
+    out = {k: statistics.median(v) for k, v in rows.items()}
+    out["threads"] = numba.get_num_threads() if numba else 1
+    return out
+
+
 def bench_batch_time(quick: bool) -> dict:
     """B configurations x 10 s at 1 kHz over paving joints in one call, against loops."""
     import peers
@@ -372,7 +422,9 @@ def bench_batch_time(quick: bool) -> dict:
         3,
     )
     per_cs = t_batch / (n_cfg * n) * 1e6
+    split = _batch_time_split(stack, chunks, n_cfg * n)
     return {
+        "split_us_per_configuration_step": split,
         "n_config": n_cfg,
         "n_samples": n,
         "road": road,
@@ -459,6 +511,17 @@ def report_lines(results: dict) -> list[str]:
                     f"{k} {v:.3f} ({b['textbook_over_layouts'][k]:.0f}x)" for k, v in lay.items()
                 )
                 + f"; body lanes / configuration lanes {lay['bodies'] / lay['lanes']:.2f}"
+            )
+        sp = b.get("split_us_per_configuration_step")
+        if sp:
+            lines.append(
+                f"  split (13 bodies, us per configuration-step, median): {sp['threads']} "
+                f"threads: call {sp['total_wall_all']:.3f} wall = kernel "
+                f"{sp['kernel_wall_all']:.3f} (cpu {sp['kernel_cpu_all']:.3f}) + outside the "
+                f"kernel {sp['outside_kernel_wall_all']:.3f}; one thread: call "
+                f"{sp['total_wall_one']:.3f}, kernel {sp['kernel_wall_one']:.3f} (cpu "
+                f"{sp['kernel_cpu_one']:.3f}); kernel scaling "
+                f"{sp['kernel_wall_one'] / sp['kernel_wall_all']:.2f}x"
             )
         per = b["us_per_configuration_step"]
         lines.append(
