@@ -234,3 +234,22 @@ def test_weighted_bodies_subset(varied, lane_road):
         batch_time.batch_ride_metrics(stack, lane_road, check=False, bodies=["nose"])
     with pytest.raises(ParameterError, match="layout"):
         batch_time.batch_ride_metrics(stack, lane_road, check=False, layout="diagonal")
+
+
+def test_highest_mode_of_the_time_step_check(varied):
+    """The time-step check's highest mode (``_highest_w2``): the symmetric route of a
+    diagonal M gives the eigenvalues of the general M^-1 K to rounding, so the same
+    configuration; a non-diagonal M takes the general route."""
+    stack, _ = varied
+    mats, _, _ = batch_time.stacked_matrices(stack)
+    M, K = mats["mass"], mats["stiffness"]
+    assert np.count_nonzero(M) == np.count_nonzero(np.einsum("bii->bi", M))  # lumped
+    general = np.linalg.eigvals(np.linalg.solve(M, K)).real.max(axis=1)
+    got = batch_time._highest_w2(M, K)
+    np.testing.assert_allclose(got, general, rtol=1e-12)
+    assert int(np.argmax(got)) == int(np.argmax(general))
+    # a coupled (non-diagonal, still positive definite) mass matrix: the general route
+    Mc = M.copy()
+    Mc[:, 0, 1] = Mc[:, 1, 0] = 0.1 * np.minimum(Mc[:, 0, 0], Mc[:, 1, 1])
+    general_c = np.linalg.eigvals(np.linalg.solve(Mc, K)).real.max(axis=1)
+    np.testing.assert_array_equal(batch_time._highest_w2(Mc, K), general_c)
