@@ -158,6 +158,15 @@ def test_sample_many_is_sample(model):
             h0, dh0 = q.sample(s, t)
             np.testing.assert_array_equal(h, h0)
             np.testing.assert_array_equal(dh, dh0)
+    # written into strided views (the chunked route's columns), on one and two threads
+    reqs = unshifted[:1] + shifted[2:] + unshifted[1:]
+    for workers in (1, 2):
+        cols = np.full((p.n_points, 2, len(reqs)), np.nan)
+        roads.sample_many_into(reqs, [cols[:, :, i].T for i in range(len(reqs))], workers)
+        for i, (q, s, t) in enumerate(reqs):
+            h0, dh0 = q.sample(s, t)
+            np.testing.assert_array_equal(cols[:, 0, i], h0)
+            np.testing.assert_array_equal(cols[:, 1, i], dh0)
 
 
 def test_output_arena_views_and_generated_inputs():
@@ -207,3 +216,144 @@ def test_road_inputs_refuse_a_bad_time_step_by_name(model, dt):
     for build in (road_inputs, iter_road_inputs):
         with pytest.raises(wv.errors.ParameterError, match="dt must be > 0 s"):
             build(model, "iso8608:C", 1.0, 5.0, dt)
+
+
+@pytest.mark.parametrize("waviness", [2.0, 1.3, 3.1])
+def test_same_phase_is_the_comparison_with_the_coherence(waviness):
+    """The left track's coherent lines, the Bessel function evaluated only under the group
+    bounds, are ``pick < track_coherence(n)`` of every line: uniform draws, and draws just
+    at, below and above each line's rho (the bound's margin is what makes these equal)."""
+    rng = np.random.default_rng(5)
+    for width, period in ((0.56, 120.0), (0.0, 30.0), (2.0, 7.3), (0.05, 500.0)):
+        n = np.arange(1, 20_001) / period
+        rho = roads.track_coherence(n, width, "isotropic", waviness)
+        picks = [rng.uniform(0.0, 1.0, n.size), rho, np.nextafter(rho, 0), np.nextafter(rho, 1)]
+        picks.append(np.where(rng.random(n.size) < 0.5, 0.0, rho))
+        for pick in picks:
+            got = roads._same_phase(n, pick, width, "isotropic", waviness)
+            np.testing.assert_array_equal(got, pick < rho)
+    for model in ("identical", "independent"):
+        pick = rng.uniform(0.0, 1.0, 100)
+        ref = pick < roads.track_coherence(n[:100], 0.5, model)
+        np.testing.assert_array_equal(roads._same_phase(n[:100], pick, 0.5, model, 2.0), ref)
+
+
+def test_irfft_over_the_spectra_is_irfft():
+    """The batched inverse transform written over its input (and on two threads) gives
+    scipy.fft.irfft's numbers row by row, for even and odd lengths."""
+    import scipy.fft
+
+    rng = np.random.default_rng(2)
+    for N, rows in ((20480, 8), (12_005, 3), (6_075, 1)):
+        X = rng.standard_normal((rows, N // 2 + 1)) + 1j * rng.standard_normal((rows, N // 2 + 1))
+        ref = [scipy.fft.irfft(X[r], n=N) for r in range(rows)]
+        for workers in (1, 2):
+            got = roads._irfft_rows_over(X.copy(), N, workers)
+            for r in range(rows):
+                np.testing.assert_array_equal(got[r], ref[r])
+
+
+def test_multi_block_sampler_is_block_sampler():
+    """The chirp-z blocks of several tracks, radii and shifts in one batched transform are
+    each request's BlockSampler.sample, bit for bit (any start, odd counts)."""
+    p = roads.generate_profile(1e-4, 9.0, 0.002, seed=4, band_cycles_per_m=(0.3, 200.0))
+    env = enveloping.enveloped_profile(p, 0.05)
+    reqs = [(p, 0, 0.0), (env, 1, 0.0), (env, 0, 0.0123), (p, 1, -0.3)]
+    multi = roads.MultiBlockSampler(reqs)
+    for start, count in (
+        (0, 5),
+        (3001, 1999),
+        (p.n_points - 7, 20),
+        (3 * p.n_points + 11, 801),
+    ):
+        for (h, dh), (q, track, shift) in zip(multi.sample(start, count), reqs, strict=True):
+            h0, dh0 = roads.BlockSampler(q).sample(start, count, track, shift)
+            np.testing.assert_array_equal(h, h0)
+            np.testing.assert_array_equal(dh, dh0)
+
+
+@pytest.mark.parametrize("dt", [1e-3, 1.1e-3])  # an exact and a Fourier-shifted rear delay
+def test_chunked_chirp_z_route_is_the_blocks_of_each_wheel(monkeypatch, model, dt):
+    """A period above RANDOM_WHOLE_MAX_POINTS: every chunk is each wheel's BlockSampler
+    blocks (aligned on RANDOM_BLOCK_POINTS), as before the blocks were batched."""
+    monkeypatch.setattr(wheels, "RANDOM_WHOLE_MAX_POINTS", 1000)
+    monkeypatch.setattr(wheels, "RANDOM_BLOCK_POINTS", 1500)
+    v, T = 0.77, 3.0
+    p = wheels.iso8608_profile_for(model, "C", v, T, dt, 3, None, 2.0, (0.5, 80.0), "isotropic")
+    _, n_t, _, _, groups, wheel = wheels._random_road_plan(model, p, v, T, dt)
+    B = int(max(1500, p.band_spectra.shape[1] // 2))
+    nblk = (n_t + max(groups.values())) // B + 1
+    ref = {}
+    for key in groups:
+        s = roads.BlockSampler(enveloping.enveloped_profile(p, key[2]))
+        parts = [s.sample(b * B, B, key[0], key[1]) for b in range(nblk)]
+        ref[key] = [np.concatenate([q[i] for q in parts]) for i in (0, 1)]
+    chunks = list(wheels.iter_random_road_inputs(model, p, v, T, dt, 701))
+    d = np.concatenate([c.displacement_m for c in chunks])
+    vel = np.concatenate([c.velocity_m_s for c in chunks])
+    for col, (key, off) in enumerate(wheel):
+        np.testing.assert_array_equal(d[:, col], ref[key][0][off : off + n_t])
+        np.testing.assert_array_equal(vel[:, col], ref[key][1][off : off + n_t] * v)
+
+
+def _with_radii(model, front, rear):
+    import dataclasses
+
+    inputs = tuple(
+        dataclasses.replace(w, wheel_radius_m=front if w.axle == "front" else rear)
+        for w in model.inputs
+    )
+    return dataclasses.replace(model, inputs=inputs)
+
+
+@pytest.mark.parametrize(
+    ("radii", "v", "T", "dt", "coherence"),
+    [
+        (None, 1.0, 2.0, 1e-3, "isotropic"),  # the model's casters and rear wheels
+        ((None, None), 1.7, 3.0037, 1e-3, "independent"),  # point contact: shared groups
+        ((0.2, 0.2), 0.5, 2.0, 2e-3, "identical"),  # equal radii: shared groups
+        (None, 0.77, 3.3, 1.1e-3, "isotropic"),  # a Fourier-shifted rear delay
+        ("seated4", 1.0, 2.5, 1e-3, "isotropic"),  # one input
+    ],
+)
+def test_chunked_whole_period_is_the_in_memory_inputs(model, radii, v, T, dt, coherence):
+    """The period transformed straight into the inputs' columns (chunked, and in memory
+    without a store) gives the store route's inputs (each group's whole arrays by
+    sample_many, then sliced: main's route) bit for bit, for chunks of any size."""
+    if radii == "seated4":
+        m = wv.read_model(wv.model.io.preset_path("seated4"))
+    else:
+        m = model if radii is None else _with_radii(model, *radii)
+    p = wheels.iso8608_profile_for(m, "C", v, T, dt, 7, None, 2.0, (0.5, 80.0), coherence)
+    ref = wheels.random_road_inputs(m, p, v, T, dt, samples={})
+    direct = wheels.random_road_inputs(m, p, v, T, dt)
+    for name in ("time_s", "displacement_m", "velocity_m_s"):
+        np.testing.assert_array_equal(getattr(direct, name), getattr(ref, name))
+    scaled = wheels.random_road_inputs(m, p, v, T, dt, scale=1.7)
+    ref_scaled = wheels.random_road_inputs(m, p, v, T, dt, samples={}, scale=1.7)
+    np.testing.assert_array_equal(scaled.velocity_m_s, ref_scaled.velocity_m_s)
+    for chunk in (997, 16384):
+        parts = list(wheels.iter_random_road_inputs(m, p, v, T, dt, chunk))
+        for name in ("time_s", "displacement_m", "velocity_m_s"):
+            got = np.concatenate([getattr(c, name) for c in parts])
+            np.testing.assert_array_equal(got, getattr(ref, name))
+
+
+def test_without_the_private_transform_the_public_irfft(monkeypatch, model):
+    """scipy's private pocketfft found and checked once per process; without it (another
+    scipy) irfft and copies give the same inputs."""
+    assert roads._pocketfft_c2r() is not None  # this scipy: checked bit for bit on use
+    p = wheels.iso8608_profile_for(
+        model, "C", 1.0, 2.0, 1e-3, 3, None, 2.0, (0.5, 80.0), "isotropic"
+    )
+    ref = wheels.random_road_inputs(model, p, 1.0, 2.0, 1e-3)
+    parts = list(wheels.iter_random_road_inputs(model, p, 1.0, 2.0, 1e-3, 777))
+    monkeypatch.setattr(roads, "_pocketfft_c2r", lambda: None)
+    for x in (wheels.random_road_inputs(model, p, 1.0, 2.0, 1e-3),
+              wheels.random_road_inputs(model, p, 1.0, 2.0, 1e-3, samples={})):  # fmt: skip
+        np.testing.assert_array_equal(x.displacement_m, ref.displacement_m)
+        np.testing.assert_array_equal(x.velocity_m_s, ref.velocity_m_s)
+    again = list(wheels.iter_random_road_inputs(model, p, 1.0, 2.0, 1e-3, 777))
+    for a, b in zip(parts, again, strict=True):
+        np.testing.assert_array_equal(a.displacement_m, b.displacement_m)
+        np.testing.assert_array_equal(a.velocity_m_s, b.velocity_m_s)
