@@ -14,10 +14,11 @@ Wk a_w, VDV, MTVV of every body, constant memory), the seed paper's model at dt 
   curb under it (the rear tyres lift off once: the law's correction runs);
 * the sine ride with streamed spectra (``spectra=True``, what the web page's time route
   asks) and with contact and spectra together;
-* the sine rides in one thread (``overlap=False``: without spectra the weighting not run
-  beside the step, with spectra the Welch segments not transformed beside the kernel; the
-  other rows use the default, the second thread on two or more CPUs, which cuts wall time,
-  not CPU time);
+* the sine rides with the weighting's thread asked for (``overlap=True``: the weighting
+  and metrics beside the step; not the default, which runs them in the kernel);
+* the sine rides with spectra in one thread (``overlap=False``: the Welch segments not
+  transformed beside the kernel; the other spectra rows use the default, the spectra's
+  thread on two or more CPUs, which cuts wall time, not CPU time);
 * the textbook Newmark loop (numpy, LU solve per step: ``peers.numpy_textbook``).
 
 Cost per step = slope between two ride durations (median of interleaved repeats), so
@@ -104,12 +105,13 @@ def bench_ride_paths(quick: bool) -> dict:
         ("contact (unilateral), curb 30 mm", path(ROADS["curb"], contact="unilateral")),
         ("spectra, sine road", path(ROADS["sine"], spectra=True)),
         ("contact + spectra, sine road", path(ROADS["sine"], contact="unilateral", spectra=True)),
-        # the same rides without the second thread (overlap=False): wall = CPU
-        ("one thread: summary, sine road", path(ROADS["sine"], overlap=False)),
+        # the weighting's thread, asked for (overlap=True; not the default)
+        ("weighting thread: summary, sine road", path(ROADS["sine"], overlap=True)),
         (
-            "one thread: contact (unilateral), sine road",
-            path(ROADS["sine"], contact="unilateral", overlap=False),
+            "weighting thread: contact (unilateral), sine road",
+            path(ROADS["sine"], contact="unilateral", overlap=True),
         ),
+        # the spectra rides without the second thread (overlap=False): wall = CPU
         ("one thread: spectra, sine road", path(ROADS["sine"], spectra=True, overlap=False)),
         (
             "one thread: contact + spectra, sine road",

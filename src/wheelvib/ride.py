@@ -66,6 +66,7 @@ from wheelvib.analysis.streaming import (
     WelchConsumer,
     resolve_overlap,
     simulate_stream,
+    weighting_overlap,
 )
 from wheelvib.analysis.timestep import RideTimeStep, ride_time_base
 from wheelvib.analysis.transient import simulate
@@ -348,9 +349,10 @@ class RideOptions:
     events_per_day: float | None = None
     bodies: tuple[str, ...] | None = None
     spectra: bool = False
-    #: streamed route: each chunk's Welch segments (with spectra) or its weighting and
-    #: metrics (without) in a thread beside the kernel (None:
-    #: :func:`wheelvib.analysis.streaming.default_overlap`)
+    #: streamed route: each chunk's Welch segments (with spectra; None:
+    #: :func:`wheelvib.analysis.streaming.default_overlap`) or its weighting and metrics
+    #: (without; only when True: :func:`wheelvib.analysis.streaming.weighting_overlap`) in a
+    #: thread beside the kernel
     overlap: bool | None = None
     #: the requested duration and time step (the plan holds the resolved ones)
     duration_s: float | None = None
@@ -994,9 +996,11 @@ def ride(
         spectra of a chunk (with ``spectra``), or weight it and reduce its ISO metrics
         (without), in a thread (:class:`wheelvib.analysis.streaming.Background`) while the
         kernel advances the next, so the two share two cores: the same numbers bit for bit,
-        less wall time (not less CPU time). None (default): on with two or more CPUs, off
-        inside worker processes and when ``WHEELVIB_OVERLAP=0``
-        (:func:`wheelvib.analysis.streaming.default_overlap`); docs/rides.md.
+        less wall time while a core is free (more CPU time). None (default): the spectra's
+        thread on with two or more CPUs, off inside worker processes and when
+        ``WHEELVIB_OVERLAP=0`` (:func:`wheelvib.analysis.streaming.default_overlap`); the
+        weighting's thread only with True or ``WHEELVIB_OVERLAP=1``
+        (:func:`wheelvib.analysis.streaming.weighting_overlap`); docs/rides.md.
     method, integrator : str, optional
         Earlier names of ``route`` and ``scheme`` (still accepted).
     body_weight_kg, seated_mass_kg : float, optional
@@ -1114,7 +1118,8 @@ def streamed_route(plan: RidePlan, progress=None) -> RideResult:
     # not prefetched (Prefetch): measured, it cost more than the inputs' 0.03 us/step
     # (docs/performance.md, "Spectra and chunks beside the kernel", "Weighting on the
     # second core")
-    overlap = total > first.n_samples and resolve_overlap(o.overlap)
+    pick = resolve_overlap if o.spectra else weighting_overlap  # the weighting's: if asked
+    overlap = total > first.n_samples and pick(o.overlap)
     description = first.description
     # the first chunk is handed over, not held: kept here it would pin its arena buffer
     # (8 MB, excitation.base.OutputArena) for the whole ride

@@ -131,7 +131,10 @@ def test_results_are_refused_while_a_pass_runs(paper_system, records):
     assert stream.accumulators().n_samples == 2000
 
 
-def test_drive_chunks_defers_only_with_threads_and_without_spectra(paper_system, records):
+def test_drive_chunks_defers_only_with_threads_and_without_spectra(
+    paper_system, records, monkeypatch
+):
+    monkeypatch.delenv(streaming.OVERLAP_ENV, raising=False)
     summary = FusionPlan("Wk", None, 1.0, 0.0, False)
     spectra = summary._replace(acceleration=True)
     comfort = {"c": streaming.ComfortConsumer(paper_system.body_names, 1000.0, "Wk")}
@@ -139,6 +142,7 @@ def test_drive_chunks_defers_only_with_threads_and_without_spectra(paper_system,
     for plan, cons, overlap, deferred in (
         (summary, comfort, True, True),
         (summary, comfort, False, False),
+        (summary, comfort, None, False),  # the weighting's thread only when asked
         (spectra, welch, True, False),  # a spectra ride weights in the kernel
     ):
 

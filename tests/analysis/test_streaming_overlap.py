@@ -100,6 +100,23 @@ def test_default_overlap_switch(monkeypatch):
     assert streaming.resolve_overlap(False) is False
 
 
+def test_the_weighting_thread_only_when_asked(monkeypatch):
+    """Unlike the spectra's thread (on by default with two CPUs), the weighting's thread
+    runs only for overlap=True or WHEELVIB_OVERLAP set on (docs/rides.md)."""
+    monkeypatch.delenv(streaming.OVERLAP_ENV, raising=False)
+    monkeypatch.setattr(streaming.os, "sched_getaffinity", lambda pid: {0, 1}, raising=False)
+    monkeypatch.setattr(streaming.multiprocessing, "parent_process", lambda: None)
+    assert streaming.resolve_overlap(None) is True
+    assert streaming.weighting_overlap(None) is False
+    assert streaming.weighting_overlap(True) is True
+    assert streaming.weighting_overlap(False) is False
+    for value, expected in (("1", True), ("on", True), ("0", False), ("off", False)):
+        monkeypatch.setenv(streaming.OVERLAP_ENV, value)
+        assert streaming.weighting_overlap(None) is expected
+    monkeypatch.setenv(streaming.OVERLAP_ENV, "1")
+    assert streaming.weighting_overlap(False) is False
+
+
 @pytest.mark.parametrize(
     ("contact", "spectra"),
     [(None, True), ("unilateral", True), (None, False), ("unilateral", False)],

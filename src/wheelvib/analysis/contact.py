@@ -1118,9 +1118,9 @@ def simulate_contact(
     system, elements : optional
         As for :func:`newmark_contact` (held by the caller, not derived again).
     overlap : bool or None
-        As for ``simulate_stream``: the streamed spectra of a chunk (or without spectra its
-        weighting and metrics) in a thread while the fused kernel advances the next (None:
-        on with two or more CPUs).
+        As for ``simulate_stream``: the streamed spectra of a chunk (None: on with two or
+        more CPUs), or without spectra its weighting and metrics (only when True), in a
+        thread while the fused kernel advances the next.
 
     Returns
     -------
@@ -1327,9 +1327,9 @@ def simulate_contact_stream(
     system, elements : optional
         As for :func:`newmark_contact` (held by the caller, not derived again).
     overlap : bool or None
-        As for ``simulate_stream``: the streamed spectra of a chunk (or without spectra its
-        weighting and metrics) in a thread while the fused kernel advances the next (None:
-        on with two or more CPUs).
+        As for ``simulate_stream``: the streamed spectra of a chunk (None: on with two or
+        more CPUs), or without spectra its weighting and metrics (only when True), in a
+        thread while the fused kernel advances the next.
 
     Returns
     -------

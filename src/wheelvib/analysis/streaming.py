@@ -100,6 +100,22 @@ def resolve_overlap(overlap: bool | None) -> bool:
     return default_overlap() if overlap is None else bool(overlap)
 
 
+def weighting_overlap(overlap: bool | None) -> bool:
+    """Whether a ride without spectra runs its weighting pass in a thread: only when asked.
+
+    ``overlap=True``, or None with :data:`OVERLAP_ENV` set to something other than
+    ``0``/``off``/``false``/``no``. Unlike the spectra's thread, not on by default: it saves
+    wall time only while a second core is free (sine summary ride 0.149 against 0.196
+    us/step one thread, idle) and costs 1.4-1.9x the CPU; with the core half taken by
+    another job it measured slower than one thread (0.249; docs/performance.md, "Weighting
+    on the second core (`wkt`)").
+    """
+    if overlap is not None:
+        return bool(overlap)
+    env = os.environ.get(OVERLAP_ENV, "").strip().lower()
+    return bool(env) and env not in ("0", "off", "false", "no")
+
+
 _END = object()  # the end of a thread's queue
 _POLL_S = 0.05  # how often a blocked put looks at the stop flag
 
@@ -666,15 +682,21 @@ def drive_chunks(
     :func:`wheelvib.analysis.contact.simulate_contact_stream`: ``begin(dt_s)`` makes the
     stream at the first chunk, every chunk is advanced and handed to the consumers (the
     reference path: its outputs; the fused path, ``plan`` given: :func:`fused_update`),
-    then ``progress(done_samples, 0)``. With ``overlap`` on, a :class:`Background` thread
-    takes, on the fused path, the Welch segments of a plan that streams spectra (the
-    weighting stays in the kernel), else the weighting and its metrics
+    then ``progress(done_samples, 0)``. A :class:`Background` thread takes, on the fused
+    path, the Welch segments of a plan that streams spectra (the weighting stays in the
+    kernel; ``overlap`` as :func:`resolve_overlap`), else, only when asked
+    (:func:`weighting_overlap`), the weighting and its metrics
     (:class:`~wheelvib.analysis.fused.FusedStream` ``advance(chunk, background)``: the
     deferred pass of :mod:`wheelvib.analysis.weigh_pass`). Returns the stream; refuses an
     empty ``chunks``."""
     run = None
-    threads = plan is not None and (plan.acceleration or plan.weighting is not None)
-    with Background(overlap if threads else False) as side:
+    if plan is None:
+        side_on = False
+    elif plan.acceleration:  # the spectra's thread: on by default (default_overlap)
+        side_on = resolve_overlap(overlap)
+    else:  # the weighting's thread: only when asked (weighting_overlap)
+        side_on = plan.weighting is not None and weighting_overlap(overlap)
+    with Background(side_on) as side:
         for chunk in chunks:
             if run is None:
                 run = begin(chunk.dt_s)
@@ -738,10 +760,11 @@ def simulate_stream(
     overlap : bool, optional
         On the fused path with streamed spectra, run each chunk's Welch segments
         (:class:`WelchConsumer`) in a thread while the kernel advances the next chunk;
-        without spectra, the weighting and its metrics
-        (:mod:`wheelvib.analysis.weigh_pass`) while the kernel steps the next piece
-        (:class:`Background`: the same results bit for bit). None (default):
-        :func:`default_overlap` (on with two or more CPUs, off in worker processes).
+        without spectra, and only when True (:func:`weighting_overlap`), the weighting and
+        its metrics (:mod:`wheelvib.analysis.weigh_pass`) while the kernel steps the next
+        piece (:class:`Background`: the same results bit for bit). None (default): the
+        spectra's thread by :func:`default_overlap` (on with two or more CPUs, off in
+        worker processes), no weighting thread.
 
     Returns
     -------
