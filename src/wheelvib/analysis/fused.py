@@ -114,6 +114,7 @@ from wheelvib.analysis.weigh_pass import (
     V_T2,
     V_T4,
     V_WIN,
+    _section1,
     flush_tiny,
     new_weigh_state,
     weigh_rows,
@@ -172,14 +173,6 @@ PIPE_SAMPLES = 4096
 # vectoriser packs the four lanes, without the runtime alias checks and scalar remainders
 # of a loop over npad. Per lane the operations and their order are those of the loops they
 # replace (bit for bit the same values).
-@njit_inline
-def _section1(xc, z1, z2, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
-    """One second-order section, direct form II transposed as ``scipy.signal.sosfilt``:
-    (y, new z1, new z2) of input xc and state (z1, z2)."""
-    y = b0 * xc + z1
-    return y, b1 * xc - a1 * y + z2, b2 * xc - a2 * y
-
-
 @njit_inline
 def _moments1(y, b2, b4, pk, win, old):  # pragma: no cover - compiled
     """a_w^2 and a_w^4 block sums, peak |a_w| and the running window sum (with the square

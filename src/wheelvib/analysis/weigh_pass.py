@@ -314,33 +314,32 @@ def _moments_run(ybuf, ring, j0, j1, pos, i, b2, b4, pk, win, mx, domax):  # pra
     if domax:
         for j in range(j0, j1):
             r = pos + (j - j0)
-            y = _get4(ybuf, j, i)
-            old = _get4(ring, r, i)
-            c0 = _moments1(y[0], b2[0], b4[0], pk[0], win[0], old[0])
-            c1 = _moments1(y[1], b2[1], b4[1], pk[1], win[1], old[1])
-            c2 = _moments1(y[2], b2[2], b4[2], pk[2], win[2], old[2])
-            c3 = _moments1(y[3], b2[3], b4[3], pk[3], win[3], old[3])
-            b2 = (c0[0], c1[0], c2[0], c3[0])
-            b4 = (c0[1], c1[1], c2[1], c3[1])
-            pk = (c0[2], c1[2], c2[2], c3[2])
-            win = (c0[3], c1[3], c2[3], c3[3])
-            _put4(ring, r, i, (c0[4], c1[4], c2[4], c3[4]))
+            b2, b4, pk, win = _moments_row(ybuf, ring, j, r, i, b2, b4, pk, win)
             mx = _max4(mx, win)
     else:
         for j in range(j0, j1):
             r = pos + (j - j0)
-            y = _get4(ybuf, j, i)
-            old = _get4(ring, r, i)
-            c0 = _moments1(y[0], b2[0], b4[0], pk[0], win[0], old[0])
-            c1 = _moments1(y[1], b2[1], b4[1], pk[1], win[1], old[1])
-            c2 = _moments1(y[2], b2[2], b4[2], pk[2], win[2], old[2])
-            c3 = _moments1(y[3], b2[3], b4[3], pk[3], win[3], old[3])
-            b2 = (c0[0], c1[0], c2[0], c3[0])
-            b4 = (c0[1], c1[1], c2[1], c3[1])
-            pk = (c0[2], c1[2], c2[2], c3[2])
-            win = (c0[3], c1[3], c2[3], c3[3])
-            _put4(ring, r, i, (c0[4], c1[4], c2[4], c3[4]))
+            b2, b4, pk, win = _moments_row(ybuf, ring, j, r, i, b2, b4, pk, win)
     return b2, b4, pk, win, mx
+
+
+@njit_inline
+def _moments_row(ybuf, ring, j, r, i, b2, b4, pk, win):  # pragma: no cover - compiled
+    """:func:`_moments1` of lanes i .. i + 3 at sample j (ring row r, overwritten with the
+    new squares): the new (b2, b4, pk, win) 4-tuples."""
+    y = _get4(ybuf, j, i)
+    old = _get4(ring, r, i)
+    c0 = _moments1(y[0], b2[0], b4[0], pk[0], win[0], old[0])
+    c1 = _moments1(y[1], b2[1], b4[1], pk[1], win[1], old[1])
+    c2 = _moments1(y[2], b2[2], b4[2], pk[2], win[2], old[2])
+    c3 = _moments1(y[3], b2[3], b4[3], pk[3], win[3], old[3])
+    _put4(ring, r, i, (c0[4], c1[4], c2[4], c3[4]))
+    return (
+        (c0[0], c1[0], c2[0], c3[0]),
+        (c0[1], c1[1], c2[1], c3[1]),
+        (c0[2], c1[2], c2[2], c3[2]),
+        (c0[3], c1[3], c2[3], c3[3]),
+    )
 
 
 @njit_inline
