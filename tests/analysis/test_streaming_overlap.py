@@ -202,3 +202,32 @@ def test_a_failing_weighting_pass_raises_its_error_in_the_ride(paper_model, monk
              chunk_samples=1000, overlap=True)  # fmt: skip
     assert len(calls) == 3
     assert not _ours()
+
+
+def test_cli_summary_ride_with_the_weighting_thread_is_the_one_thread_ride(capsys, monkeypatch):
+    """What the README says: ``WHEELVIB_OVERLAP=1`` puts a CLI summary-only ride's weighting
+    on the second thread (its passes run), with the same JSON as ``WHEELVIB_OVERLAP=0``."""
+    import json
+
+    from wheelvib.analysis import fused
+    from wheelvib.cli import main
+
+    calls = []
+    weigh = fused.FusedStream._weigh
+
+    def counted(self, *args):
+        calls.append(threading.current_thread().name)
+        return weigh(self, *args)
+
+    monkeypatch.setattr(fused.FusedStream, "_weigh", counted)
+    argv = ["ride", "--road", "sine:f=3", "--duration", "40", "--summary-only", "--json"]
+    out = {}
+    for env in ("0", "1"):
+        monkeypatch.setenv(streaming.OVERLAP_ENV, env)
+        calls.clear()
+        assert main(argv) == 0
+        out[env] = json.loads(capsys.readouterr().out)
+        out[env].pop("provenance", None)
+        assert bool(calls) is (env == "1"), calls[:3]
+    assert out["0"] == out["1"]
+    assert not _ours()
