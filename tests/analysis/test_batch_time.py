@@ -230,6 +230,15 @@ def test_weighted_bodies_subset(varied, lane_road):
         assert np.all(np.isnan(got[:, others])), key
     for key in batch_time.METRICS[5:]:
         np.testing.assert_array_equal(getattr(part, key), getattr(full, key))
+    # the bodies layout too, and its arrays are the caller's (writable: they were a
+    # read-only broadcast view there once, and bodies= then failed on it)
+    part_b = batch_time.batch_ride_metrics(
+        stack, lane_road, x0="static", check=False, bodies=["head", "seat"], layout="bodies"
+    )
+    for key in batch_time.METRICS:
+        got = getattr(part_b, key)
+        assert got.flags.writeable, key
+        np.testing.assert_array_equal(got, getattr(part, key), err_msg=key)
     with pytest.raises(ParameterError, match="nose"):
         batch_time.batch_ride_metrics(stack, lane_road, check=False, bodies=["nose"])
     with pytest.raises(ParameterError, match="layout"):

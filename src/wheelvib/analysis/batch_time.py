@@ -802,7 +802,9 @@ def batch_ride_metrics(
         run.acc_all(), run.ist_shared(), n, done, window
     )
     per = finalize(fa, fs, weighting is not None)
-    values = {k: np.ascontiguousarray(np.broadcast_to(v.T, (n_config, n))) for k, v in per.items()}
+    # a writable C-order copy always (ascontiguousarray would hand back the read-only
+    # broadcast view where v.T is contiguous already: the bodies layout)
+    values = {k: np.array(np.broadcast_to(v.T, (n_config, n)), order="C") for k, v in per.items()}
     if weighting is not None and wb.size < n:
         skipped = np.setdiff1d(np.arange(n), wb)
         for k in METRICS[:5]:
