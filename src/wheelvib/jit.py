@@ -66,6 +66,8 @@ KERNEL_SOURCES = (
     "analysis/contact_law.py",
     "analysis/batch_time.py",
     "analysis/batch.py",
+    "analysis/weigh_pass.py",
+    "analysis/spectral.py",
     "excitation/enveloping.py",
 )
 _PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))

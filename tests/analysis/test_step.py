@@ -17,6 +17,7 @@ import ast
 import json
 import os
 import pathlib
+import re
 import subprocess
 import sys
 import textwrap
@@ -235,3 +236,14 @@ def test_kernel_cache_is_keyed_on_every_kernel_source():
     assert {"analysis/step.py", "analysis/contact_law.py"} <= set(jit.KERNEL_SOURCES)
     for rel in jit.KERNEL_SOURCES:
         assert (pathlib.Path(wheelvib.__file__).parent / rel).is_file(), rel
+    # every module that compiles or inlines a kernel is in the stamp (weigh_pass.py, whose
+    # helpers fused.py and batch_time.py inline, was missing once: an edit of it left
+    # their cached kernels stale)
+    root = pathlib.Path(wheelvib.__file__).parent
+    uses = re.compile(r"\bnjit_(contract|inline|exact|parallel)\b|\bnumba\.(njit|jit)\b")
+    compiled = {
+        p.relative_to(root).as_posix()
+        for p in root.rglob("*.py")
+        if uses.search(p.read_text(encoding="utf-8"))
+    }
+    assert compiled <= set(jit.KERNEL_SOURCES), sorted(compiled - set(jit.KERNEL_SOURCES))
