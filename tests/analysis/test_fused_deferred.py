@@ -180,3 +180,27 @@ def test_a_thread_that_falls_behind_hands_the_passes_back(paper_system, records,
     assert set(where) == {"wheelvib-background"} and len(where) == 5
     _assert_same(stream.accumulators(), ref)
     assert not _ours()
+    # a Background the caller shares keeps running its calls after the fallback (the
+    # stream waits for its own passes only: it used to end the caller's thread, whose
+    # next submits then hung)
+    where.clear()
+    stream = FusedStream(paper_system, 1e-3, defer_weighting=True)
+    mine = []
+    chunks = list(split_inputs(records["sine"], 1000))
+    with Background(overlap=True) as side:
+        for k, c in enumerate(chunks):
+            stream.advance(c, side)
+            side.submit(mine.append, k)
+    assert stream._threads_off
+    assert mine == list(range(len(chunks)))
+    _assert_same(stream.accumulators(), ref)
+    assert not _ours()
+
+
+def test_a_thread_clock_that_has_not_ticked_is_no_division_by_zero(paper_system, monkeypatch):
+    """A coarse thread clock (15.6 ms ticks on Windows) can read the same before and after
+    a window of passes: the fallback rule then does not judge (it divided by zero)."""
+    stream = FusedStream(paper_system, 1e-3, defer_weighting=True)
+    stream._window = (0.0, 0.0, 0.0, 0.0, 0.0, 0)
+    monkeypatch.setattr(stream, "_clocks", lambda: (0.5, 0.0, 0.0, 0.0, 0.0, 4))
+    assert stream._behind() is False

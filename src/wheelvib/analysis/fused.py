@@ -934,7 +934,9 @@ class FusedStream:
                     # the thread's core is taken (other jobs): the rest of the run is fused
                     # again (a deferred run costs more CPU: it pays only beside the step)
                     self._threads_off = True
-                    background.finish()  # the passes already queued (raises their error)
+                    # the passes already queued (raises their error); the thread stays
+                    # the caller's (it may share it: drain, not finish)
+                    background.drain()
                     self._undefer()
                     return k1
             else:
@@ -960,7 +962,8 @@ class FusedStream:
         wall = now[0] - w0
         mine = now[2] - m0
         helper = now[1] - h0
-        if helper < 0.1 * mine:  # too little of the thread's work finished to judge
+        if helper <= 0.0 or helper < 0.1 * mine:  # too little finished to judge (or a
+            # coarse thread clock that has not ticked: no division by zero)
             return False
         self._overlaps.append((mine + helper - wall) / helper)
         return (mine + helper - wall) < OVERLAP_MIN * helper

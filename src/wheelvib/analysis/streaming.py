@@ -295,6 +295,19 @@ class Background:
             self._worker.thread.start()
         self._worker.put((fn, args))
 
+    def drain(self) -> None:
+        """Wait for the calls submitted so far, keeping the thread for later calls (unlike
+        :meth:`finish`, which ends it); raise the first exception one raised."""
+        if not self.overlap or self._worker.thread.ident is None:
+            self._raise()
+            return
+        done = threading.Event()
+        self.submit(done.set)
+        while not done.wait(_POLL_S):  # an error or a stop drains the queue unrun
+            if self._error is not None or not self._worker.thread.is_alive():
+                break
+        self._raise()
+
     def finish(self) -> None:
         """Wait for every submitted call; raise the first exception one raised."""
         w = self._worker
