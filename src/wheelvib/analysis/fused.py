@@ -115,6 +115,7 @@ from wheelvib.analysis.weigh_pass import (
     V_T4,
     V_WIN,
     _section1,
+    deferral_is_exact,
     flush_tiny,
     new_weigh_state,
     weigh_rows,
@@ -750,7 +751,9 @@ class FusedStream:
         every :data:`PIPE_SAMPLES` samples), in the ``background`` given to
         :meth:`advance` (a second core) or in place: the same results bit for bit. None
         (default): deferred when ``advance`` is given a ``Background`` that runs a thread;
-        never without a weighting or with ``record_acceleration``. Memory: ``backlog + 2``
+        never without a weighting, with ``record_acceleration`` or where the pass would not
+        be bit for bit (:func:`~wheelvib.analysis.weigh_pass.deferral_is_exact`: a compile
+        target without FMA). Memory: ``backlog + 2``
         buffers of PIPE_SAMPLES x 2 npad doubles (4 MiB for the 13-body model with the
         default backlog of 2), the window's ring and a 64-row block.
 
@@ -882,8 +885,8 @@ class FusedStream:
         ``background`` that runs threads is given; never without a weighting or with
         ``record_acceleration`` (a spectra ride weights in the kernel, its Welch pass takes
         the second core)."""
-        if self._sos.shape[0] == 0 or self.record_acceleration:
-            return False
+        if self._sos.shape[0] == 0 or self.record_acceleration or not deferral_is_exact():
+            return False  # (no FMA on this target: the pass would differ in VDV's last bits)
         if self.defer_weighting is not None:
             return bool(self.defer_weighting)
         return background is not None and bool(getattr(background, "overlap", False))

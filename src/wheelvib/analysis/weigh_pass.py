@@ -192,6 +192,39 @@ def _moments1(y, b2, b4, pk, win, old):  # pragma: no cover - compiled
     return b2 + sq, fma(sq, sq, b4), np.maximum(pk, abs(y)), win + (sq - old), sq
 
 
+@njit_contract
+def _contracted_square_add(a, b):  # pragma: no cover - compiled
+    """b + a a under the kernels' flags (the fused kernel's a_w^4 sum, ``b4 + sq * sq``)."""
+    out = np.empty_like(a)
+    for k in range(a.shape[0]):
+        out[k] = b[k] + a[k] * a[k]
+    return out
+
+
+_EXACT: list[bool] = []
+
+
+def deferral_is_exact() -> bool:
+    """Whether this pass gives the fused kernel's numbers bit for bit on this machine.
+
+    The pass forms the a_w^4 sum with :func:`fma` (one rounding), because the fused
+    kernel's ``b4 + sq * sq`` is contracted to a multiply-add by the compiler on a CPU with
+    FMA instructions (AVX2 machines: tested bit for bit). Where the compile target has no
+    FMA (older x86, ``NUMBA_CPU_NAME=generic``) the kernel rounds twice, and the pass would
+    differ in the last bits of VDV: checked once per process on a value whose two
+    roundings differ (a = 1 + 2^-30, b = -(1 + 2^-29): one rounding gives 2^-60, two give
+    0). Without numba both round twice (True).
+    """
+    if not _EXACT:
+        if not NUMBA_AVAILABLE:
+            _EXACT.append(True)
+        else:
+            a = np.array([1.0 + 2.0**-30])
+            b = np.array([-(1.0 + 2.0**-29)])
+            _EXACT.append(bool(_contracted_square_add(a, b)[0] == 2.0**-60))
+    return _EXACT[0]
+
+
 # ----------------------------------------------------------------------------- block passes
 @njit_inline
 def _stats_run(xbuf, obuf, j0, j1, i, xp, x2, ap, a2):  # pragma: no cover - compiled
