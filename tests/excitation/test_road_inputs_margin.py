@@ -5,6 +5,7 @@ bit, except the sine's angle addition, which is held to its documented bound."""
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 import pytest
@@ -167,6 +168,26 @@ def test_sample_many_is_sample(model):
             h0, dh0 = q.sample(s, t)
             np.testing.assert_array_equal(cols[:, 0, i], h0)
             np.testing.assert_array_equal(cols[:, 1, i], dh0)
+
+
+def test_an_error_in_the_second_fft_thread_reaches_the_caller(model, monkeypatch):
+    """With two threads, a failure in the other thread's half (here a MemoryError) is
+    raised in the caller, not printed by the thread and lost with its outputs unwritten."""
+    p = wheels.iso8608_profile_for(
+        model, "C", 1.0, 2.0, 1e-3, 5, None, 2.0, (0.5, 80.0), "isotropic"
+    )
+    reqs = [(p, 0.0, 0), (p, 0.0, 1)]
+    inner = roads._sample_into
+
+    def failing(requests, outs):
+        if threading.current_thread() is not threading.main_thread():
+            raise MemoryError("no memory for the work array")
+        inner(requests, outs)
+
+    monkeypatch.setattr(roads, "_sample_into", failing)
+    cols = np.full((p.n_points, 2, 2), np.nan)
+    with pytest.raises(MemoryError, match="work array"):
+        roads.sample_many_into(reqs, [cols[:, :, i].T for i in range(2)], 2)
 
 
 def test_output_arena_views_and_generated_inputs():

@@ -362,12 +362,22 @@ def sample_many_into(requests, outs, workers: int | None = None) -> None:
     if _workers(workers) < 2 or len(requests) < 2:
         _sample_into(requests, outs)
         return
-    other = threading.Thread(target=_sample_into, args=(requests[1::2], outs[1::2]))
+    errors: list[BaseException] = []
+
+    def half() -> None:  # the other thread's error is raised here, not printed and lost
+        try:
+            _sample_into(requests[1::2], outs[1::2])
+        except BaseException as exc:  # noqa: BLE001 - re-raised in the caller below
+            errors.append(exc)
+
+    other = threading.Thread(target=half, name="wheelvib-fft")
     other.start()
     try:
         _sample_into(requests[::2], outs[::2])
     finally:
         other.join()
+    if errors:
+        raise errors[0]
 
 
 def _sample_into(requests, outs) -> None:
@@ -418,6 +428,16 @@ def _pocketfft_c2r():
             c2r(over, (1,), N, False, 2, over.view(np.float64)[:, :N], 1)
             if not (np.array_equal(cols[:, ::2].T, ref)
                     and np.array_equal(over.view(np.float64)[:, :N], ref)):  # fmt: skip
+                return None
+            # the rows of two-row calls (sample_many_into) equal those of one call over
+            # all rows (sample_many, irfft of a ride's 8 rows): pocketfft's multi-row
+            # vector path computes each row as a single row, on this build
+            many = rng.normal(size=(8, N // 2 + 1)) + 1j * rng.normal(size=(8, N // 2 + 1))
+            whole = scipy.fft.irfft(many, n=N, axis=-1)
+            pairs = np.empty_like(whole)
+            for r in range(0, 8, 2):
+                c2r(many[r : r + 2], (1,), N, False, 2, pairs[r : r + 2], 1)
+            if not np.array_equal(pairs, whole):
                 return None
         return c2r
     except Exception:  # noqa: BLE001 - scipy's internals moved: irfft is called
