@@ -360,6 +360,21 @@ def test_chunked_whole_period_is_the_in_memory_inputs(model, radii, v, T, dt, co
             np.testing.assert_array_equal(got, getattr(ref, name))
 
 
+def test_a_short_record_of_a_long_profile_holds_only_itself(model):
+    """In memory without a store, a 2-s record of a 40-s profile is copied out of the
+    period's columns (it kept the whole period alive: 20x its own size), with the store
+    route's numbers bit for bit."""
+    p = wheels.iso8608_profile_for(model, "C", 1.0, 40.0, 1e-3, 3, None, 2.0, (0.5, 80.0),
+                                   "isotropic")  # fmt: skip
+    direct = wheels.random_road_inputs(model, p, 1.0, 2.0, 1e-3)
+    ref = wheels.random_road_inputs(model, p, 1.0, 2.0, 1e-3, samples={})
+    for name in ("displacement_m", "velocity_m_s"):
+        got = getattr(direct, name)
+        np.testing.assert_array_equal(got, getattr(ref, name))
+        held = got if got.base is None else got.base
+        assert held.nbytes <= 2 * got.nbytes, (name, held.nbytes, got.nbytes)
+
+
 def test_without_the_private_transform_the_public_irfft(monkeypatch, model):
     """scipy's private pocketfft found and checked once per process; without it (another
     scipy) irfft and copies give the same inputs."""

@@ -266,9 +266,14 @@ def random_road_inputs(
     dmax = max((off for _, off in wheel), default=0)
     if samples is None and n_t + dmax <= profile.n_points:
         # no store to fill: the period straight into the record's columns (the same
-        # numbers as the group arrays' slices below, in a third of the memory)
+        # numbers as the group arrays' slices below, in a third of the memory while the
+        # profile is about as long as the ride; a short record of a long profile is
+        # copied out, so that it does not keep the whole period alive)
         D, V, dmax = _whole_period_columns(profile, wheel, n_t)
         disp, vel = D[dmax : dmax + n_t], V[dmax : dmax + n_t]
+        if D.shape[0] > 2 * (n_t + dmax):
+            disp, vel = disp.copy(), vel.copy()
+            del D, V
         vel *= v
         if scale is not None:
             disp *= scale
