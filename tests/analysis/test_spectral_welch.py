@@ -60,3 +60,6 @@ def test_columns_are_those_columns_of_every_channel_bit_for_bit():
     for bad in ([5], [-1], []):
         with pytest.raises(ParameterError, match="do not select"):
             StreamingWelch(n, 1e-3, columns=bad).update(x[:10])
+    for bad in ([0.7, 2.2], [True, False], "ab"):  # not silently channels 0, 2 or 1, 0
+        with pytest.raises(ParameterError, match="channel indices"):
+            StreamingWelch(n, 1e-3, columns=bad)

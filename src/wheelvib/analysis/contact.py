@@ -1117,10 +1117,6 @@ def simulate_contact(
     engine : {"fast", "reference"}
     system, elements : optional
         As for :func:`newmark_contact` (held by the caller, not derived again).
-    overlap : bool or None
-        As for ``simulate_stream``: the streamed spectra of a chunk (None: on with two or
-        more CPUs), or without spectra its weighting and metrics (only when True), in a
-        thread while the fused kernel advances the next.
 
     Returns
     -------
@@ -1182,9 +1178,6 @@ class ContactStream:
     contact : {"linear", "unilateral"} or None
     system, elements : optional
         As for :func:`newmark_contact` (held by the caller, not derived again).
-    overlap : bool or None
-        As for ``simulate_stream``: the streamed spectra of a chunk in a thread while the
-        fused kernel advances the next (None: on with two or more CPUs).
     """
 
     def __init__(

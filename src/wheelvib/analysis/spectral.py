@@ -209,6 +209,17 @@ def _welch_add(X, lo, scale, total):  # pragma: no cover - compiled
             total[c, f] += (xr * xr + xi * xi) * scale[f]
 
 
+def _channel_indices(columns) -> np.ndarray:
+    """``columns`` as channel indices, refused by name unless whole numbers (not floats,
+    not booleans, whose masks would silently select channels 0 and 1)."""
+    arr = np.asarray(columns).ravel()
+    if arr.size and arr.dtype.kind not in "iu":  # (empty: refused by update, by name)
+        raise ParameterError(
+            f"columns must be channel indices (whole numbers), got {list(arr.tolist())!r}"
+        )
+    return arr.astype(np.intp)
+
+
 class StreamingWelch:
     """:func:`welch_psd` of a record that arrives in consecutive pieces, in bounded memory.
 
@@ -250,7 +261,7 @@ class StreamingWelch:
         self.band_hz = band_hz
         self.nper = int(min(self.n_total, max_segment))
         self.step = self.nper - self.nper // 2  # scipy's default noverlap = nper // 2
-        self.columns = None if columns is None else np.asarray(columns, dtype=np.intp).ravel()
+        self.columns = None if columns is None else _channel_indices(columns)
         self._buffer: np.ndarray | None = None  # samples not yet in a finished segment
         self._buffer_start = 0  # record index of the buffer's first sample
         self._next = 0  # record index where the next segment starts
