@@ -793,7 +793,6 @@ class FusedStream:
         self._passed_cpu_s = 0.0  # the thread's CPU time in the passes
         self._threads_off = False  # the thread fell behind: the run is fused again
         self._window: tuple | None = None  # clocks and counts at the start of a check
-        self._overlaps: list[float] = []  # the share of the thread's CPU beside the step
         self.contact = contact
         self.contact_state = None
         self.record_acceleration = bool(record_acceleration)
@@ -968,7 +967,6 @@ class FusedStream:
         if helper <= 0.0 or helper < 0.1 * mine:  # too little finished to judge (or a
             # coarse thread clock that has not ticked: no division by zero)
             return False
-        self._overlaps.append((mine + helper - wall) / helper)
         return (mine + helper - wall) < OVERLAP_MIN * helper
 
     def _undefer(self) -> None:
