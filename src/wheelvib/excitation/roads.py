@@ -437,7 +437,10 @@ def _pocketfft_c2r():
             pairs = np.empty_like(whole)
             for r in range(0, 8, 2):
                 c2r(many[r : r + 2], (1,), N, False, 2, pairs[r : r + 2], 1)
-            if not np.array_equal(pairs, whole):
+            over8 = many.copy()  # and written over its own input (_irfft_rows_over)
+            c2r(over8, (1,), N, False, 2, over8.view(np.float64)[:, :N], 1)
+            if not (np.array_equal(pairs, whole)
+                    and np.array_equal(over8.view(np.float64)[:, :N], whole)):  # fmt: skip
                 return None
         return c2r
     except Exception:  # noqa: BLE001 - scipy's internals moved: irfft is called
