@@ -19,17 +19,22 @@ Wk a_w, VDV, MTVV of every body, constant memory), the seed paper's model at dt 
 * the sine rides with spectra in one thread (``overlap=False``: the Welch segments not
   transformed beside the kernel; the other spectra rows use the default, the spectra's
   thread on two or more CPUs, which cuts wall time, not CPU time);
-* the textbook Newmark loop (numpy, LU solve per step: ``peers.numpy_textbook``).
+* the textbook Newmark loop (numpy, LU solve per step: ``peers.numpy_textbook``), timed
+  after every repeat of every row (1,000 and 4,000 steps; 500 and 2,000 with ``--quick``).
 
 Cost per step = slope between two ride durations (median of interleaved repeats), so
 imports, compilation and set-up do not count. The machine is shared: compare the ratios
-of one run (``textbook_over_this``, ``over_summary``), not seconds between runs.
+of one run (``textbook_over_this``, ``over_summary``), not seconds between runs. Each
+row's ``textbook_over_this`` is the median of the textbook slopes timed between its own
+repeats over the median of its slopes (the same statistic, the same minutes);
+``textbook_us_per_step`` of the run is the median of all those textbook slopes.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import sys
 import time
@@ -55,20 +60,38 @@ LABELS = {
 }
 
 
-def _slope(func, d1: float, d2: float, reps: int, per: float = 1000.0):
+def _slope(func, d1: float, d2: float, reps: int, per: float = 1000.0, ref=None):
     """Median (wall, cpu) slope [us per step] between runs of length d1 and d2 (``per``
     steps per unit) and the wall repeats. The process CPU time is much less inflated by
-    other jobs on shared cores than the wall clock (single-threaded paths)."""
-    slopes, cpu = [], []
+    other jobs on shared cores than the wall clock (single-threaded paths).
+
+    ``ref`` = (func, n1, n2): the textbook loop, timed the same way (slope between n1 and
+    n2 steps) right after each repeat of ``func``, so that both figures of a row come from
+    the same minutes; then also returns the reference's (wall, cpu) medians and repeats."""
+    slopes, cpu, rslopes, rcpu = [], [], [], []
     for _ in range(reps):
-        t0, c0 = time.perf_counter(), time.process_time()
-        func(d1)
-        t1, c1 = time.perf_counter(), time.process_time()
-        func(d2)
-        t2, c2 = time.perf_counter(), time.process_time()
-        slopes.append(((t2 - t1) - (t1 - t0)) / ((d2 - d1) * per) * 1e6)
-        cpu.append(((c2 - c1) - (c1 - c0)) / ((d2 - d1) * per) * 1e6)
-    return statistics.median(slopes), statistics.median(cpu), slopes
+        w, c = _pair(func, d1, d2, per)
+        slopes.append(w)
+        cpu.append(c)
+        if ref is not None:
+            w, c = _pair(ref[0], ref[1], ref[2], 1.0)
+            rslopes.append(w)
+            rcpu.append(c)
+    out = statistics.median(slopes), statistics.median(cpu), slopes
+    if ref is None:
+        return out
+    return (*out, statistics.median(rslopes), statistics.median(rcpu), rslopes, rcpu)
+
+
+def _pair(func, d1: float, d2: float, per: float) -> tuple[float, float]:
+    """One (wall, cpu) slope [us per step] of ``func`` between d1 and d2."""
+    t0, c0 = time.perf_counter(), time.process_time()
+    func(d1)
+    t1, c1 = time.perf_counter(), time.process_time()
+    func(d2)
+    t2, c2 = time.perf_counter(), time.process_time()
+    wall = ((t2 - t1) - (t1 - t0)) / ((d2 - d1) * per) * 1e6
+    return wall, ((c2 - c1) - (c1 - c0)) / ((d2 - d1) * per) * 1e6
 
 
 def bench_ride_paths(quick: bool) -> dict:
@@ -121,30 +144,42 @@ def bench_ride_paths(quick: bool) -> dict:
     paths += [(f"inputs only, {LABELS[k]}", inputs(ROADS[k])) for k in ROADS]
     if not quick:  # a period above RANDOM_WHOLE_MAX_POINTS: the chirp-z blocks
         paths.append(("inputs only, random road, 9-11 min", inputs(ROADS["random"]), 540, 660))
-    rows = []
+    # the textbook loop is timed after every repeat of every row (interleaved, the same
+    # statistic: median of the slopes), and each row's ratio is taken against the textbook
+    # repeats of its own minutes: on a loaded machine (other jobs coming and going) a
+    # textbook figure timed once at the end was measured under other conditions than the
+    # rows (docs/performance.md, "Loaded machine (`loaded`)")
+    n1, n2 = (500, 2_000) if quick else (1_000, 4_000)
+    problems = {n: peers.make_problem(system, n) for n in (n1, n2)}
+    ref = (lambda n: peers.numpy_textbook(problems[n]), n1, n2)
+    ref[0](n1)  # first call: scipy's LU imported, caches warm
+    rows, tb_wall, tb_cpu = [], [], []
     for name, func, *durations in paths:
         func(2.0)  # compile / cache load, first touch
-        us, cpu, repeats = _slope(func, *(durations or (d1, d2)), reps)
-        rows.append({"name": name, "us_per_step": us, "cpu_us_per_step": cpu, "repeats": repeats})
-        print(f"  {name:42s} {us:8.3f} us/step (cpu {cpu:.3f})", flush=True)
-    n1, n2 = (2_000, 6_000) if quick else (10_000, 40_000)
-    problems = {n: peers.make_problem(system, n) for n in (n1, n2)}
-    textbook, textbook_cpu, _ = _slope(
-        lambda n: peers.numpy_textbook(problems[n]), n1, n2, reps, per=1.0
-    )
+        us, cpu, repeats, tb, tbc, tbs, tbcs = _slope(func, *(durations or (d1, d2)), reps, ref=ref)
+        tb_wall += tbs
+        tb_cpu += tbcs
+        rows.append({
+            "name": name, "us_per_step": us, "cpu_us_per_step": cpu, "repeats": repeats,
+            "textbook_us_per_step": tb, "textbook_cpu_us_per_step": tbc,
+        })  # fmt: skip
+        print(f"  {name:42s} {us:8.3f} us/step (cpu {cpu:.3f}; textbook {tb:.1f})", flush=True)
+    textbook, textbook_cpu = statistics.median(tb_wall), statistics.median(tb_cpu)
     print(f"  {'textbook numpy loop':42s} {textbook:8.3f} us/step (cpu {textbook_cpu:.3f})")
     base, base_cpu = rows[0]["us_per_step"], rows[0]["cpu_us_per_step"]
     for r in rows:
-        r["textbook_over_this"] = textbook / r["us_per_step"]
+        r["textbook_over_this"] = r["textbook_us_per_step"] / r["us_per_step"]
         r["over_summary"] = r["us_per_step"] / base
         r["extra_us_per_step"] = r["us_per_step"] - base  # what the path adds per step
-        r["cpu_textbook_over_this"] = textbook_cpu / r["cpu_us_per_step"]
+        r["cpu_textbook_over_this"] = r["textbook_cpu_us_per_step"] / r["cpu_us_per_step"]
         r["cpu_over_summary"] = r["cpu_us_per_step"] / base_cpu
     return {
         "rows": rows,
         "textbook_us_per_step": textbook,
         "textbook_cpu_us_per_step": textbook_cpu,
         "durations_s": [d1, d2],
+        "textbook_steps": [n1, n2],
+        "load_average_end": list(os.getloadavg()),
     }
 
 
@@ -169,6 +204,8 @@ def report_lines(res: dict) -> list[str]:
 #: contact and spectra rides relative to it.
 SUMMARY_FLOOR_US = 0.15
 OTHER_OVER_SUMMARY = 1.5
+#: ... and every ride path against the textbook loop (the inputs-only rows are not rides).
+RIDE_OVER_TEXTBOOK = 100.0
 
 
 def floor_lines(res: dict) -> list[str]:
@@ -191,6 +228,14 @@ def floor_lines(res: dict) -> list[str]:
             f"  floor ({label}): summary-only ride <= {SUMMARY_FLOOR_US} us/step on every road: "
             f"worst {worst:.3f} {ok}; contact, spectra <= {OTHER_OVER_SUMMARY}x the sine "
             f"summary: worst {max(others) if others else float('nan'):.2f}x {ok2}"
+        )
+    # every ride path (not the inputs-only rows) >= 100x the textbook loop of its minutes
+    for key, label in (("textbook_over_this", "wall"), ("cpu_textbook_over_this", "cpu ")):
+        worst = min(rows.values(), key=lambda r, k=key: r[k] if "inputs" not in r["name"] else 1e9)
+        ok = "ok" if worst[key] >= RIDE_OVER_TEXTBOOK else "no"
+        out.append(
+            f"  floor ({label}): every ride path >= {RIDE_OVER_TEXTBOOK:g}x the textbook loop: "
+            f"lowest {worst[key]:.0f}x ({worst['name']}) {ok}"
         )
     return out
 
