@@ -30,6 +30,7 @@ import multiprocessing
 import os
 import queue
 import threading
+import time
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from typing import Any, NamedTuple, Protocol
 
@@ -92,7 +93,34 @@ def default_overlap() -> bool:
         cpus = len(os.sched_getaffinity(0))
     except (AttributeError, OSError):  # not on Linux
         cpus = os.cpu_count() or 1
-    return cpus >= 2
+    return cpus >= 2 and cpu_quota() >= 2.0
+
+
+def cpu_quota() -> float:
+    """The CPUs this process's cgroup may use at once (its CFS quota over its period: cgroup
+    v2 ``cpu.max``, v1 ``cpu.cfs_quota_us`` / ``cpu.cfs_period_us``); ``inf`` without a
+    quota or off Linux. A container limited to one CPU on a many-core host reports every
+    core in ``sched_getaffinity``, but two threads there only share that one CPU."""
+    for path, split in (
+        ("/sys/fs/cgroup/cpu.max", None),
+        ("/sys/fs/cgroup/cpu/cpu.cfs_quota_us", "/sys/fs/cgroup/cpu/cpu.cfs_period_us"),
+    ):
+        try:
+            with open(path) as f:
+                text = f.read().split()
+            if split is not None:
+                with open(split) as f:
+                    text += f.read().split()
+            quota, period = text[0], float(text[1])
+        except (OSError, IndexError, ValueError):
+            continue
+        if quota == "max" or quota.startswith("-") or period <= 0:
+            return math.inf
+        try:
+            return float(quota) / period
+        except ValueError:
+            return math.inf
+    return math.inf
 
 
 def resolve_overlap(overlap: bool | None) -> bool:
@@ -115,6 +143,17 @@ def weighting_overlap(overlap: bool | None) -> bool:
     env = os.environ.get(OVERLAP_ENV, "").strip().lower()
     return bool(env) and env not in ("0", "off", "false", "no")
 
+
+#: The spectra's thread (:class:`Background` ``adapt=True``) is judged every ADAPT_WINDOW
+#: calls from the second on: if the caller waited in :meth:`Background.submit` for more than
+#: WAIT_SHARE_MAX of the window's wall time while the thread ran (its own CPU clock) less
+#: than RUN_SHARE_MIN of the time its calls took, the thread's core is taken by other jobs
+#: and the two threads run as a convoy (each waits for the other to be scheduled): the
+#: rest of the calls run in the caller's thread (docs/performance.md, "Loaded machine
+#: (`loaded`)").
+ADAPT_WINDOW = 2
+WAIT_SHARE_MAX = 0.1
+RUN_SHARE_MIN = 0.8
 
 _END = object()  # the end of a thread's queue
 _POLL_S = 0.05  # how often a blocked put looks at the stop flag
@@ -251,19 +290,37 @@ class Background:
     leaving the block on an exception stops and joins the thread without running the
     calls still waiting.
 
+    With ``adapt``, the thread gives the calls back to the caller when it does not keep up
+    because its core is taken (:data:`ADAPT_WINDOW`, :data:`WAIT_SHARE_MAX`,
+    :data:`RUN_SHARE_MIN`: :meth:`_starved`): the calls queued are finished, the thread is
+    joined and the later calls run in place (:attr:`fell_back`); the calls, their order and
+    arguments are the same either way, so the results are bit for bit the same.
+
     Parameters
     ----------
     overlap : bool or None
         False: :meth:`submit` calls at once, in the caller's thread; None:
         :func:`default_overlap`.
     backlog : int
+    adapt : bool
+        Judge the thread while it runs and fall back to the caller's thread (above).
     """
 
-    def __init__(self, overlap: bool | None = None, backlog: int = 2) -> None:
+    def __init__(self, overlap: bool | None = None, backlog: int = 2, adapt: bool = False) -> None:
         self.overlap = resolve_overlap(overlap)
         self.backlog = max(1, int(backlog))
+        self.adapt = bool(adapt)
+        #: Whether the calls went back to the caller's thread (``adapt``), and after how
+        #: many submitted calls.
+        self.fell_back = False
+        self.fell_back_after: int | None = None
         self._worker = _Worker(self._work, "wheelvib-background", self.backlog)
         self._error: BaseException | None = None
+        self._submitted = 0
+        self._waited_s = 0.0  # the caller's time blocked in submit
+        self._ran_s = 0.0  # the thread's CPU time in the calls (its own clock)
+        self._took_s = 0.0  # the calls' wall time in the thread
+        self._window: tuple[float, float, float, float, int] | None = None
 
     def _work(self) -> None:
         w = self._worker
@@ -274,10 +331,50 @@ class Background:
             if self._error is not None or w.stop.is_set():
                 continue  # after an error or a stop: drain, run nothing
             fn, args = item
+            t0, c0 = time.perf_counter(), time.thread_time()
             try:
                 fn(*args)
             except BaseException as exc:  # raised in the caller's thread
                 self._error = exc
+            self._ran_s += time.thread_time() - c0
+            self._took_s += time.perf_counter() - t0
+
+    def _clocks(self) -> tuple[float, float, float, float, int]:
+        return (time.perf_counter(), self._waited_s, self._ran_s, self._took_s,
+                self._submitted)  # fmt: skip
+
+    def _starved(self, window: tuple, now: tuple) -> bool:
+        """Whether, between the clocks ``window`` and ``now``, the caller waited for the
+        thread more than :data:`WAIT_SHARE_MAX` of the wall time while the thread ran less
+        than :data:`RUN_SHARE_MIN` of its calls' time: it was ready but not running (its
+        core taken), so the hand-overs only add the scheduler's delays to the calls'
+        time. A thread that keeps its core but has more work than the caller (waits, but
+        runs) is kept: it still halves the wall time."""
+        wall = now[0] - window[0]
+        waited = now[1] - window[1]
+        ran, took = now[2] - window[2], now[3] - window[3]
+        if wall <= 0.0 or took <= 0.0:
+            return False
+        return waited > WAIT_SHARE_MAX * wall and ran < RUN_SHARE_MIN * took
+
+    def _judge(self) -> None:
+        """After a threaded submit (``adapt``): start a window at the second call, judge
+        it every :data:`ADAPT_WINDOW` calls, fall back when :meth:`_starved`."""
+        if self._window is None:
+            if self._submitted >= 2:  # the thread's start is not judged
+                self._window = self._clocks()
+            return
+        if self._submitted - self._window[4] < ADAPT_WINDOW:
+            return
+        now = self._clocks()
+        window, self._window = self._window, now
+        if self._starved(window, now):
+            self.adapt = False  # judged once for all (drain submits a call of its own)
+            self.fell_back_after = self._submitted
+            self.drain()  # the calls queued run first, in order (raises their error)
+            self._worker.close()
+            self.overlap = False
+            self.fell_back = True
 
     def _raise(self) -> None:
         if self._error is not None:
@@ -293,7 +390,12 @@ class Background:
         self._raise()
         if self._worker.thread.ident is None:
             self._worker.thread.start()
+        t0 = time.perf_counter()
         self._worker.put((fn, args))
+        self._waited_s += time.perf_counter() - t0
+        self._submitted += 1
+        if self.adapt:
+            self._judge()
 
     def drain(self) -> None:
         """Wait for the calls submitted so far, keeping the thread for later calls (unlike
@@ -709,7 +811,9 @@ def drive_chunks(
         side_on = resolve_overlap(overlap)
     else:  # the weighting's thread: only when asked (weighting_overlap)
         side_on = plan.weighting is not None and weighting_overlap(overlap)
-    with Background(side_on) as side:
+    # the spectra's thread adapts (Background adapt: back to this thread when its core is
+    # taken); the weighting's has its own rule (FusedStream._behind)
+    with Background(side_on, adapt=plan is not None and plan.acceleration) as side:
         for chunk in chunks:
             if run is None:
                 run = begin(chunk.dt_s)
