@@ -20,39 +20,41 @@ def _ours() -> list[threading.Thread]:
     return [t for t in threading.enumerate() if t.name.startswith("wheelvib-")]
 
 
-def _clocks(wall, waited, ran, took, n=0):
-    return (wall, waited, ran, took, n)
+def _clocks(wall, waited, ran, mine):
+    return (wall, waited, ran, 0.0, mine, 0)
 
 
-def test_starved_only_when_the_caller_waits_for_a_thread_that_is_not_running():
-    side = Background(overlap=False)
+def test_starved_when_the_waits_cost_more_than_the_calls_in_place():
+    starved = Background._starved
     w0 = _clocks(0.0, 0.0, 0.0, 0.0)
-    # waited 50 % of the window for a thread that ran 30 % of its calls' time: a convoy
-    assert side._starved(w0, _clocks(1.0, 0.5, 0.3, 1.0))
-    # waited as long, but the thread ran all the time: it has more work, keep it
-    assert not side._starved(w0, _clocks(1.0, 0.5, 0.95, 1.0))
-    # the thread was not scheduled much, but the caller never waited for it
-    assert not side._starved(w0, _clocks(1.0, 0.05, 0.3, 1.0))
-    # nothing finished in the window, or no time passed: nothing to judge
-    assert not side._starved(w0, _clocks(1.0, 0.5, 0.0, 0.0))
-    assert not side._starved(w0, _clocks(0.0, 0.0, 0.0, 0.0))
+    # waited 0.5 s of 1 s; its share of a core while not waiting 0.4 / 0.5: 0.4 s > ran
+    assert starved(w0, _clocks(1.0, 0.5, 0.3, 0.4))
+    assert not starved(w0, _clocks(1.0, 0.5, 0.5, 0.4))  # the calls would cost as much
+    # a loaded machine (the caller gets half a core) but hardly any wait: threads stay
+    assert not starved(w0, _clocks(1.0, 0.02, 0.2, 0.49))
+    # no wait, no time, no CPU: nothing to judge
+    assert not starved(w0, _clocks(1.0, 0.0, 0.0, 0.5))
+    assert not starved(w0, _clocks(0.0, 0.0, 0.0, 0.0))
+    assert not starved(w0, _clocks(1.0, 1.0, 0.0, 0.0))
 
 
 def test_a_starved_thread_gives_the_calls_back_in_order():
-    """Calls that sleep in the thread (ran << took) while the caller waits: after the
-    first judged window the calls run in the caller's thread, none lost or reordered."""
+    """Calls that sleep in the thread (no CPU: ready but not running, what a taken core
+    looks like) while the caller waits: after the first judged window the calls run in
+    the caller's thread, none lost or reordered."""
     out, where = [], []
     main = threading.current_thread()
 
     def call(k):
         if threading.current_thread() is not main:
-            time.sleep(0.005)  # ready but not running: what a taken core looks like
+            time.sleep(0.005)
         out.append(k)
         where.append(threading.current_thread() is main)
 
     with Background(overlap=True, backlog=1, adapt=True) as side:
         for k in range(12):
             side.submit(call, k)
+            sum(range(20_000))  # the caller's own work (CPU time)
     assert out == list(range(12))
     assert side.fell_back and side.overlap is False
     assert side.fell_back_after == 2 + streaming.ADAPT_WINDOW
@@ -80,9 +82,9 @@ def rides(paper_model):
     from wheelvib.ride import ride
 
     def run(contact, overlap, force=False):
-        starved = Background._starved
+        starved = Background.__dict__["_starved"]
         if force:
-            Background._starved = lambda self, w, n: True
+            Background._starved = staticmethod(lambda w, n: True)
         try:
             return ride(paper_model, "sine:f=2", 1.0, 12.0, dt_s=1e-3, summary_only=True,
                         chunk_samples=1000, spectra=True, contact=contact,
@@ -122,7 +124,7 @@ def test_the_ride_falls_back_when_forced(paper_model, monkeypatch):
         update(self, chunk)
 
     monkeypatch.setattr(StreamingWelch, "update", seen)
-    monkeypatch.setattr(Background, "_starved", lambda self, w, n: True)
+    monkeypatch.setattr(Background, "_starved", staticmethod(lambda w, n: True))
     ride(paper_model, "sine:f=2", 1.0, 12.0, dt_s=1e-3, summary_only=True,
          chunk_samples=1000, spectra=True, overlap=True)  # fmt: skip
     k = 2 + streaming.ADAPT_WINDOW

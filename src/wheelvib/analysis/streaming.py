@@ -145,15 +145,13 @@ def weighting_overlap(overlap: bool | None) -> bool:
 
 
 #: The spectra's thread (:class:`Background` ``adapt=True``) is judged every ADAPT_WINDOW
-#: calls from the second on: if the caller waited in :meth:`Background.submit` for more than
-#: WAIT_SHARE_MAX of the window's wall time while the thread ran (its own CPU clock) less
-#: than RUN_SHARE_MIN of the time its calls took, the thread's core is taken by other jobs
-#: and the two threads run as a convoy (each waits for the other to be scheduled): the
-#: rest of the calls run in the caller's thread (docs/performance.md, "Loaded machine
-#: (`loaded`)").
+#: calls from the second on: when the caller waited in :meth:`Background.submit` longer
+#: than running the thread's calls of the window itself would have taken it (their CPU
+#: time over the caller's own share of the wall time while it did not wait), the two
+#: threads run as a convoy (each waits for the other to be scheduled) and the rest of the
+#: calls run in the caller's thread (:meth:`Background._starved`; docs/performance.md,
+#: "Loaded machine (`loaded`)").
 ADAPT_WINDOW = 2
-WAIT_SHARE_MAX = 0.1
-RUN_SHARE_MIN = 0.8
 
 _END = object()  # the end of a thread's queue
 _POLL_S = 0.05  # how often a blocked put looks at the stop flag
@@ -290,11 +288,11 @@ class Background:
     leaving the block on an exception stops and joins the thread without running the
     calls still waiting.
 
-    With ``adapt``, the thread gives the calls back to the caller when it does not keep up
-    because its core is taken (:data:`ADAPT_WINDOW`, :data:`WAIT_SHARE_MAX`,
-    :data:`RUN_SHARE_MIN`: :meth:`_starved`): the calls queued are finished, the thread is
-    joined and the later calls run in place (:attr:`fell_back`); the calls, their order and
-    arguments are the same either way, so the results are bit for bit the same.
+    With ``adapt``, the thread gives the calls back to the caller when the caller's waits
+    for it cost more than its calls would in place (:data:`ADAPT_WINDOW`,
+    :meth:`_starved`): the calls queued are finished, the thread is joined and the later
+    calls run in place (:attr:`fell_back`); the calls, their order and arguments are the
+    same either way, so the results are bit for bit the same.
 
     Parameters
     ----------
@@ -320,7 +318,7 @@ class Background:
         self._waited_s = 0.0  # the caller's time blocked in submit
         self._ran_s = 0.0  # the thread's CPU time in the calls (its own clock)
         self._took_s = 0.0  # the calls' wall time in the thread
-        self._window: tuple[float, float, float, float, int] | None = None
+        self._window: tuple | None = None
 
     def _work(self) -> None:
         w = self._worker
@@ -339,23 +337,34 @@ class Background:
             self._ran_s += time.thread_time() - c0
             self._took_s += time.perf_counter() - t0
 
-    def _clocks(self) -> tuple[float, float, float, float, int]:
+    def _clocks(self) -> tuple[float, float, float, float, float, int]:
+        """(wall, caller's wait, thread's CPU in calls, calls' wall, caller's CPU, calls
+        submitted), read in the caller's thread."""
         return (time.perf_counter(), self._waited_s, self._ran_s, self._took_s,
-                self._submitted)  # fmt: skip
+                time.thread_time(), self._submitted)  # fmt: skip
 
-    def _starved(self, window: tuple, now: tuple) -> bool:
-        """Whether, between the clocks ``window`` and ``now``, the caller waited for the
-        thread more than :data:`WAIT_SHARE_MAX` of the wall time while the thread ran less
-        than :data:`RUN_SHARE_MIN` of its calls' time: it was ready but not running (its
-        core taken), so the hand-overs only add the scheduler's delays to the calls'
-        time. A thread that keeps its core but has more work than the caller (waits, but
-        runs) is kept: it still halves the wall time."""
+    @staticmethod
+    def _starved(window: tuple, now: tuple) -> bool:
+        """Whether, between the clocks ``window`` and ``now`` (:meth:`_clocks`), the caller
+        waited for the thread longer than running the thread's calls itself would have
+        taken it: ``waited * share > ran``, where ``ran`` is the thread's CPU time in its
+        calls and ``share`` the caller's CPU time over the wall time it did not wait (the
+        part of a core it gets; a one-thread run would get about as much). Then the
+        hand-overs cost more than the overlap gives.
+
+        Not a fall-back merely because the cores are taken: with other CPU-bound jobs of
+        the same priority, two threads get two shares of the cores where one thread gets
+        one, and the threaded spectra ride stays faster than the one-thread ride as long
+        as the caller seldom waits (measured, docs/performance.md "Loaded machine
+        (`loaded`)")."""
         wall = now[0] - window[0]
         waited = now[1] - window[1]
-        ran, took = now[2] - window[2], now[3] - window[3]
-        if wall <= 0.0 or took <= 0.0:
+        ran = now[2] - window[2]
+        mine = now[4] - window[4]
+        busy = wall - waited
+        if waited <= 0.0 or busy <= 0.0 or mine <= 0.0:
             return False
-        return waited > WAIT_SHARE_MAX * wall and ran < RUN_SHARE_MIN * took
+        return waited * min(1.0, mine / busy) > ran
 
     def _judge(self) -> None:
         """After a threaded submit (``adapt``): start a window at the second call, judge
@@ -364,7 +373,7 @@ class Background:
             if self._submitted >= 2:  # the thread's start is not judged
                 self._window = self._clocks()
             return
-        if self._submitted - self._window[4] < ADAPT_WINDOW:
+        if self._submitted - self._window[5] < ADAPT_WINDOW:
             return
         now = self._clocks()
         window, self._window = self._window, now
