@@ -811,8 +811,10 @@ def drive_chunks(
     kernel; ``overlap`` as :func:`resolve_overlap`), else, only when asked
     (:func:`weighting_overlap`), the weighting and its metrics
     (:class:`~wheelvib.analysis.fused.FusedStream` ``advance(chunk, background)``: the
-    deferred pass of :mod:`wheelvib.analysis.weigh_pass`). Returns the stream; refuses an
-    empty ``chunks``."""
+    deferred pass of :mod:`wheelvib.analysis.weigh_pass`). The spectra's thread is
+    ``Background(adapt=True)``: it gives the Welch calls back to this thread mid-ride when
+    waiting for it costs more than the calls would here (:meth:`Background._starved`).
+    Returns the stream; refuses an empty ``chunks``."""
     run = None
     if plan is None:
         side_on = False
@@ -820,8 +822,9 @@ def drive_chunks(
         side_on = resolve_overlap(overlap)
     else:  # the weighting's thread: only when asked (weighting_overlap)
         side_on = plan.weighting is not None and weighting_overlap(overlap)
-    # the spectra's thread adapts (Background adapt: back to this thread when its core is
-    # taken); the weighting's has its own rule (FusedStream._behind)
+    # the spectra's thread adapts (Background adapt: back to this thread when waiting for
+    # it costs more than its calls would here); the weighting's has its own rule
+    # (FusedStream._behind)
     with Background(side_on, adapt=plan is not None and plan.acceleration) as side:
         for chunk in chunks:
             if run is None:
