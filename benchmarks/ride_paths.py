@@ -20,7 +20,7 @@ Wk a_w, VDV, MTVV of every body, constant memory), the seed paper's model at dt 
   transformed beside the kernel; the other spectra rows use the default, the spectra's
   thread on two or more CPUs, which cuts wall time, not CPU time);
 * the textbook Newmark loop (numpy, LU solve per step: ``peers.numpy_textbook``), timed
-  after every repeat of every row (1,000 and 4,000 steps; 500 and 2,000 with ``--quick``).
+  after every repeat of every row (1,000 and 4,000 steps; 250 and 1,000 with ``--quick``).
 
 Cost per step = slope between two ride durations (median of interleaved repeats), so
 imports, compilation and set-up do not count. The machine is shared: compare the ratios
@@ -149,7 +149,7 @@ def bench_ride_paths(quick: bool) -> dict:
     # repeats of its own minutes: on a loaded machine (other jobs coming and going) a
     # textbook figure timed once at the end was measured under other conditions than the
     # rows (docs/performance.md, "Loaded machine (`loaded`)")
-    n1, n2 = (500, 2_000) if quick else (1_000, 4_000)
+    n1, n2 = (250, 1_000) if quick else (1_000, 4_000)
     problems = {n: peers.make_problem(system, n) for n in (n1, n2)}
     ref = (lambda n: peers.numpy_textbook(problems[n]), n1, n2)
     ref[0](n1)  # first call: scipy's LU imported, caches warm
