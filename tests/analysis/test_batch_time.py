@@ -262,3 +262,89 @@ def test_highest_mode_of_the_time_step_check(varied):
     Mc[:, 0, 1] = Mc[:, 1, 0] = 0.1 * np.minimum(Mc[:, 0, 0], Mc[:, 1, 1])
     general_c = np.linalg.eigvals(np.linalg.solve(Mc, K)).real.max(axis=1)
     np.testing.assert_array_equal(batch_time._highest_w2(Mc, K), general_c)
+
+
+# ----------------------------------------------------------------------------- sparse layout
+@pytest.fixture(scope="module")
+def wide(paper_model):
+    """70 configurations: two blocks of SPARSE_LANES, the second padded (58 copies)."""
+    rng = np.random.default_rng(11)
+    B = 70
+    values = {
+        "k7.stiffness_n_per_m": rng.uniform(1.5e4, 8e4, B),
+        "k7.damping_n_s_per_m": rng.uniform(100.0, 1500.0, B),
+        "head.mass_kg": rng.uniform(4.0, 7.0, B),
+        "k11.damping_n_s_per_m": paper_model.get_parameter("k11.damping_n_s_per_m")
+        * rng.uniform(0.5, 2.0, B),
+    }
+    return batch.stack_systems(paper_model, values)
+
+
+@pytest.mark.parametrize("method", ["average", "hht", "linear"])
+def test_sparse_layout_equals_dense_lanes(wide, lane_road, method):
+    """The sparse factor's solve (other sums: the LDL^T factor, not M_eff^-1) gives every
+    configuration the dense lanes' numbers to round-off. 5e-12 relative: observed up to
+    1.2e-12 in the peaks and crest factors of the wheels (a peak is one sample, whose
+    round-off is not averaged), below 5e-13 in the r.m.s. and VDV values (the step's
+    round-off over 1,600 steps of a damped system does not grow); a wrong entry, order or
+    lane would be off at 1e-3 or worse."""
+    kw = dict(method=method, x0="static", start_s=0.3, check=False)
+    dense = batch_time.batch_ride_metrics(wide, lane_road, layout="lanes", **kw)
+    sparse = batch_time.batch_ride_metrics(wide, lane_road, layout="sparse", **kw)
+    assert sparse.layout == "sparse" and dense.layout == "lanes"
+    for key in batch_time.METRICS:
+        np.testing.assert_allclose(
+            getattr(sparse, key), getattr(dense, key), rtol=5e-12, atol=0, err_msg=key
+        )
+
+
+def test_sparse_layout_rows_equal_reference_route(paper_model, wide):
+    # against the textbook route (newmark_integrate + sosfilt + numpy metrics), 1e-6 as
+    # the dense layout's test; the default layout of 70 configurations is the sparse one
+    ev = joints(0.02, 0.3, 0.01)
+    inputs = event_inputs(paper_model, [ev], 1.0, 2.0, 1e-3)
+    res = batch_time.batch_ride_metrics(wide, streaming.split_inputs(inputs, 2048), x0="static")
+    assert res.layout == "sparse" and res.to_dict()["layout"] == "sparse"
+    for i in (0, 33, 69):
+        s = wide.system(i)
+        hist = simulate(s, inputs, "average", x0=_static(s, inputs.displacement_m[0]))
+        for k in range(s.n_bodies):
+            e = verdict.evaluate(hist.acceleration_m_s2[:, k], 1000.0, "Wk")
+            for key in ISO:
+                assert getattr(res, key)[i, k] == pytest.approx(getattr(e, key), rel=1e-6)
+
+
+def test_sparse_layout_weights_only_asked_bodies(wide, lane_road):
+    kw = dict(x0="static", check=False, layout="sparse")
+    full = batch_time.batch_ride_metrics(wide, lane_road, **kw)
+    part = batch_time.batch_ride_metrics(wide, lane_road, bodies=["head", "seat"], **kw)
+    k = [full.body_names.index(b) for b in ("head", "seat")]
+    for key in batch_time.METRICS:
+        got, ref = getattr(part, key), getattr(full, key)
+        if key in ISO:
+            np.testing.assert_array_equal(got[:, k], ref[:, k])
+            assert np.isnan(np.delete(got, k, axis=1)).all()
+        else:
+            np.testing.assert_array_equal(got, ref)
+
+
+def test_auto_layout_choice_and_sparse_refusal(paper_model, varied, lane_road):
+    stack, _ = varied  # 10 configurations: fewer than SPARSE_MIN_CONFIGS
+    res = batch_time.batch_ride_metrics(stack, lane_road, x0="static", check=False)
+    assert res.layout == "lanes"
+    forced = batch_time.batch_ride_metrics(
+        stack, lane_road, x0="static", check=False, layout="sparse"
+    )
+    assert forced.layout == "sparse"  # one padded block of SPARSE_LANES
+    np.testing.assert_allclose(forced.a_w_m_s2, res.a_w_m_s2, rtol=5e-12)
+    # a non-symmetric damping matrix: no LDL^T factor; "auto" falls back to the dense
+    # maps, "sparse" refuses by name
+    s = assemble(paper_model)
+    C = s.damping.copy()
+    C[0, 1] *= 1.5
+    bent = [s.__class__(s.mass, C, s.stiffness, s.input_stiffness, s.input_damping,
+                        s.body_names, s.input_names)] * 30  # fmt: skip
+    auto = batch_time.batch_ride_metrics(bent, lane_road, x0="static", check=False)
+    assert auto.layout == "lanes"
+    with pytest.raises(ParameterError, match="layout='sparse'.*symmetric positive definite"):
+        batch_time.batch_ride_metrics(bent, lane_road, x0="static", check=False, layout="sparse")

@@ -247,3 +247,72 @@ def test_kernel_cache_is_keyed_on_every_kernel_source():
         if uses.search(p.read_text(encoding="utf-8"))
     }
     assert compiled <= set(jit.KERNEL_SOURCES), sorted(compiled - set(jit.KERNEL_SOURCES))
+
+
+# ----------------------------------------------------------------------------- sparse factor
+def _stack(system, n_config=3):
+    return tuple(
+        np.repeat(getattr(system, k)[None], n_config, axis=0)
+        for k in ("mass", "damping", "stiffness", "input_stiffness", "input_damping")
+    )
+
+
+def test_sparse_step_maps_of_the_13_dof_model(paper_model):
+    """The 13-DOF model's record: K0/C0 one entry per wheel, K/C the 39 nonzeros (13
+    diagonal + 2 x 13 springs between bodies), and the factor's 16 entries (13 for the
+    springs' tree plus the fill of the body chain's one loop, back-torso-...-pelvis-back);
+    the solve equals np.linalg.solve to round-off (1e-13: LDL^T of an SPD matrix is
+    backward stable, M_eff's condition number here ~1e3)."""
+    from wheelvib.model import assemble
+
+    s = assemble(paper_model)
+    mats = _stack(s)
+    maps = step.sparse_step_maps(*mats, 0.25, 0.5, 0.0, 1e-3)
+    assert maps is not None
+    assert maps.counts.tolist() == [4, 39, 0, 16]
+    assert maps.n_values == 2 * 4 + 2 * 39 + 16 + 13
+    assert sorted(maps.order) == list(range(13))
+    meff = mats[0] + 0.5e-3 * mats[1] + 0.25e-6 * mats[2]
+    rhs = np.random.default_rng(1).normal(size=(3, 13))
+    ref = np.linalg.solve(meff, rhs[..., None])[..., 0]
+    np.testing.assert_allclose(step.factor_solve(maps, rhs), ref, rtol=1e-13, atol=1e-16)
+    hht = step.sparse_step_maps(*mats, 0.3025, 0.6, -0.1, 1e-3)
+    assert hht.counts[step.SP_MASS] == 13  # the lumped mass's diagonal: HHT's r term
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_factor_solve_random_spd_stacks(seed):
+    """Random symmetric positive definite M, C, K with random sparsity (chains, stars,
+    dense): the factor (minimum-degree order, fill included) solves M_eff to 1e-11."""
+    rng = np.random.default_rng(seed)
+    n, B = int(rng.integers(2, 9)), 4
+    mask = rng.random((n, n)) < rng.uniform(0.1, 0.9)
+    mask = np.triu(mask, 1)
+    mask = mask | mask.T
+    K = np.zeros((B, n, n))
+    for b in range(B):
+        k = rng.uniform(1.0, 100.0, (n, n)) * mask
+        k = (k + k.T) / 2
+        K[b] = np.diag(k.sum(axis=1) + rng.uniform(1.0, 10.0, n)) - k
+    C = 0.01 * K
+    M = np.stack([np.diag(rng.uniform(0.5, 5.0, n)) for _ in range(B)])
+    K0 = np.zeros((B, n, 1))
+    K0[:, 0, 0] = 3.0
+    maps = step.sparse_step_maps(M, C, K, K0, 0 * K0, 0.25, 0.5, 0.0, 0.01)
+    assert maps is not None
+    meff = M + 0.005 * C + 0.25e-4 * K
+    rhs = rng.normal(size=(B, n))
+    ref = np.linalg.solve(meff, rhs[..., None])[..., 0]
+    np.testing.assert_allclose(step.factor_solve(maps, rhs), ref, rtol=1e-11, atol=1e-14)
+
+
+def test_sparse_step_maps_refuses_what_it_cannot_factor(paper_model):
+    from wheelvib.model import assemble
+
+    M, C, K, K0, C0 = _stack(assemble(paper_model))
+    bent = C.copy()
+    bent[:, 0, 1] += 10.0  # not symmetric
+    assert step.sparse_step_maps(M, bent, K, K0, C0, 0.25, 0.5, 0.0, 1e-3) is None
+    neg = M.copy()
+    neg[:, 3, 3] = -50.0  # not positive definite: a negative pivot
+    assert step.sparse_step_maps(neg, C, K, K0, C0, 0.25, 0.5, 0.0, 1e-3) is None

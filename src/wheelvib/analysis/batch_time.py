@@ -79,12 +79,15 @@ from wheelvib.analysis.modal import as_system
 from wheelvib.analysis.newmark import NewmarkScheme, get_scheme, spectral_radius
 from wheelvib.analysis.step import (
     LANES,
+    SPARSE_LANES,
     STEP_ALPHA,
     correct,
     finish,
     padded_length,
     predict,
     solve_lanes,
+    solve_sparse,
+    sparse_step_maps,
     step_coefficients,
 )
 from wheelvib.analysis.timestep import check_time_step
@@ -133,7 +136,27 @@ _batch_compiled = njit_parallel(_batch_chunk)
 
 
 def _lanes_core(
-    PuT, PsT, PrT, c, U, U2, start, x, v, a, r, sos, wb, zf, ring, acc, ist, stat_from
+    PuT,
+    PsT,
+    PrT,
+    SI,
+    SN,
+    SV,
+    c,
+    U,
+    U2,
+    start,
+    x,
+    v,
+    a,
+    r,
+    sos,
+    wb,
+    zf,
+    ring,
+    acc,
+    ist,
+    stat_from,
 ):  # pragma: no cover - compiled
     """:func:`wheelvib.analysis.fused._fused_core` (linear) for LANES configurations side by
     side: every array's last axis is the configuration (lane). Step maps ``PuT``
@@ -148,12 +171,14 @@ def _lanes_core(
     and reductions as flat loops over (body, lane) that the loop vectoriser packs, so every
     configuration is bit for bit its single run."""
     n = x.shape[0]
-    nl = n * LANES
+    width = x.shape[1]  # LANES (dense maps) or the sparse record's width
+    sparse = SI.shape[0] > 0
+    nl = n * width
     hht = c[STEP_ALPHA] != 0.0
     nsec = sos.shape[0]
     m = ring.shape[0]
     nw = wb.shape[0]
-    nwl = nw * LANES
+    nwl = nw * width
     # flat views of the state (index i LANES + q) for the elementwise parts
     xf = x.reshape(nl)
     vf = v.reshape(nl)
@@ -162,9 +187,9 @@ def _lanes_core(
     out = rf if hht else af
     PuTf = PuT.reshape(PuT.size)  # the flat maps of step.solve_lanes
     PsTf = PsT.reshape(PsT.size)
-    xt = np.zeros((n, LANES))
-    vt = np.zeros((n, LANES))
-    an = np.zeros((n, LANES))
+    xt = np.zeros((n, width))
+    vt = np.zeros((n, width))
+    an = np.zeros((n, width))
     xtf = xt.reshape(nl)
     vtf = vt.reshape(nl)
     anf = an.reshape(nl)
@@ -188,8 +213,8 @@ def _lanes_core(
     w_win = np.empty(nwl)
     w_max = np.empty(nwl)
     for w in range(nw):
-        for q in range(LANES):
-            t = w * LANES + q
+        for q in range(width):
+            t = w * width + q
             w_blk2[t] = acc[B_W_SUM2, wb[w], q]
             w_blk4[t] = acc[B_W_SUM4, wb[w], q]
             w_peak[t] = acc[W_PEAK, wb[w], q]
@@ -198,7 +223,10 @@ def _lanes_core(
     for k in range(U.shape[0]):
         if k > 0 or start == 0:
             predict(c, xf, vf, af, xtf, vtf, anf)
-            solve_lanes(PuTf, PsTf, PrT, c, U, U2, k, xt, vt, r, an)
+            if sparse:
+                solve_sparse(SI, SN, SV, c, U, U2, k, xt, vt, r, an)
+            else:
+                solve_lanes(PuTf, PsTf, PrT, c, U, U2, k, xt, vt, r, an)
             correct(c, xf, vf, xtf, vtf, anf)
             finish(c, af, rf, anf)
         if k >= stat_from:
@@ -216,9 +244,9 @@ def _lanes_core(
             ist[I_STAT] += 1
         if nsec > 0:
             for w in range(nw):
-                o = wb[w] * LANES
-                for q in range(LANES):
-                    wv[w * LANES + q] = out[o + q]
+                o = wb[w] * width
+                for q in range(width):
+                    wv[w * width + q] = out[o + q]
             for s in range(nsec):
                 b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
                 for t in range(nwl):
@@ -259,35 +287,35 @@ def _lanes_core(
             flush_tiny(z2f)
         if ist[I_BLOCK] == FLUSH_SAMPLES:
             for i in range(n):
-                for q in range(LANES):
-                    acc[X_SUM2, i, q] += x_blk2[i * LANES + q]
-                    acc[A_SUM2, i, q] += a_blk2[i * LANES + q]
+                for q in range(width):
+                    acc[X_SUM2, i, q] += x_blk2[i * width + q]
+                    acc[A_SUM2, i, q] += a_blk2[i * width + q]
             for t in range(nl):
                 x_blk2[t] = 0.0
                 a_blk2[t] = 0.0
             for w in range(nw):
-                for q in range(LANES):
-                    acc[W_SUM2, wb[w], q] += w_blk2[w * LANES + q]
-                    acc[W_SUM4, wb[w], q] += w_blk4[w * LANES + q]
+                for q in range(width):
+                    acc[W_SUM2, wb[w], q] += w_blk2[w * width + q]
+                    acc[W_SUM4, wb[w], q] += w_blk4[w * width + q]
             for t in range(nwl):
                 w_blk2[t] = 0.0
                 w_blk4[t] = 0.0
             ist[I_BLOCK] = 0
     for s in range(nsec):
         for w in range(nw):
-            for q in range(LANES):
-                zf[s, 0, w, q] = z1[s, w * LANES + q]
-                zf[s, 1, w, q] = z2[s, w * LANES + q]
+            for q in range(width):
+                zf[s, 0, w, q] = z1[s, w * width + q]
+                zf[s, 1, w, q] = z2[s, w * width + q]
     for i in range(n):
-        for q in range(LANES):
-            t = i * LANES + q
+        for q in range(width):
+            t = i * width + q
             acc[X_PEAK, i, q] = x_peak[t]
             acc[B_X_SUM2, i, q] = x_blk2[t]
             acc[A_PEAK, i, q] = a_peak[t]
             acc[B_A_SUM2, i, q] = a_blk2[t]
     for w in range(nw):
-        for q in range(LANES):
-            t = w * LANES + q
+        for q in range(width):
+            t = w * width + q
             acc[B_W_SUM2, wb[w], q] = w_blk2[t]
             acc[B_W_SUM4, wb[w], q] = w_blk4[t]
             acc[W_PEAK, wb[w], q] = w_peak[t]
@@ -299,14 +327,34 @@ _lanes_core = njit_contract(_lanes_core)
 
 
 def _lanes_chunk(
-    PuT, PsT, PrT, c, U, U2, start, X, V, A, R, sos, wb, ZF, RING, ACC, IST, stat_from
+    PuT,
+    PsT,
+    PrT,
+    SI,
+    SN,
+    SV,
+    c,
+    U,
+    U2,
+    start,
+    X,
+    V,
+    A,
+    R,
+    sos,
+    wb,
+    ZF,
+    RING,
+    ACC,
+    IST,
+    stat_from,
 ):  # pragma: no cover - compiled
     """One chunk for every block of LANES configurations (leading axis), each by
     :func:`_lanes_core`; the blocks run in parallel."""
     for blk in prange(PuT.shape[0]):
         _lanes_core(
-            PuT[blk], PsT[blk], PrT[blk], c, U, U2, start, X[blk], V[blk], A[blk], R[blk],
-            sos, wb, ZF[blk], RING[blk], ACC[blk], IST[blk], stat_from,
+            PuT[blk], PsT[blk], PrT[blk], SI, SN, SV[blk], c, U, U2, start, X[blk], V[blk],
+            A[blk], R[blk], sos, wb, ZF[blk], RING[blk], ACC[blk], IST[blk], stat_from,
         )  # fmt: skip
 
 
@@ -479,6 +527,9 @@ class BatchRideMetrics:
         Unweighted peak and r.m.s. of acceleration [m/s^2].
     warnings : tuple of str
         Time-step warnings.
+    layout : str
+        The kernel layout that ran (:func:`batch_ride_metrics`: ``"sparse"``, ``"lanes"``
+        or ``"bodies"``).
     """
 
     body_names: tuple[str, ...]
@@ -498,6 +549,7 @@ class BatchRideMetrics:
     peak_acceleration_m_s2: np.ndarray = field(repr=False)
     rms_acceleration_m_s2: np.ndarray = field(repr=False)
     warnings: tuple[str, ...] = ()
+    layout: str = "lanes"
 
     @property
     def n_config(self) -> int:
@@ -541,6 +593,7 @@ class BatchRideMetrics:
             "tau_s": self.tau_s,
             "start_s": self.start_s,
             "warnings": list(self.warnings),
+            "layout": self.layout,
             "bodies": {
                 b: {k: getattr(self, k)[:, j].tolist() for k in self._metric_names()}
                 for j, b in enumerate(self.body_names)
@@ -582,51 +635,75 @@ class _BodyRun:
         return np.moveaxis(self.metric_state[2], 0, -1)
 
 
-def _to_lanes(arr: np.ndarray, n_blocks: int) -> np.ndarray:
-    """(B', ...) with B' = n_blocks LANES -> (n_blocks, ..., LANES), contiguous."""
-    out = arr.reshape((n_blocks, LANES) + arr.shape[1:])
+def _to_lanes(arr: np.ndarray, n_blocks: int, width: int = LANES) -> np.ndarray:
+    """(B', ...) with B' = n_blocks width -> (n_blocks, ..., width), contiguous."""
+    out = arr.reshape((n_blocks, width) + arr.shape[1:])
     return np.ascontiguousarray(np.moveaxis(out, 1, -1))
+
+
+def sparse_block_width(n_config: int) -> tuple[int, int]:
+    """(blocks, lanes) of the sparse layout for ``n_config`` configurations: blocks of
+    :data:`~wheelvib.analysis.step.SPARSE_LANES` (a compile-time constant of the solve; the
+    last block padded with copies of the last configuration)."""
+    return -(-n_config // SPARSE_LANES), SPARSE_LANES
+
+
+#: Fewest configurations for which ``layout="auto"`` takes the sparse layout: below it the
+#: padding of the one block of SPARSE_LANES costs more than the dense maps' four lanes.
+SPARSE_MIN_CONFIGS = 24
 
 
 class _LaneRun:
     """The batch in the configuration-lane layout (:func:`_lanes_core`): the
-    configurations padded to a multiple of LANES (copies of the last one, dropped from the
-    results), LANES to a block, the blocks in parallel."""
+    configurations padded to a multiple of the block width (copies of the last one,
+    dropped from the results), a block of them side by side, the blocks in parallel. With
+    the dense maps (``layout="lanes"``) the width is LANES; the sparse layout
+    (:class:`_SparseRun`) sets its own."""
 
-    def __init__(self, mats, dt, scheme, u0, x0, v0, sos, window, weighted, wb):
+    def __init__(self, mats, dt, scheme, u0, x0, v0, sos, window, weighted, wb, sparse=None):
         n_config, n, _ = mats["mass"].shape
         self.n_config = n_config
-        nb = -(-n_config // LANES)
-        self.n_blocks = nb
-        PuT, PsT, PrT, self.coef, npad = _step_maps(mats, dt, scheme)
-        xs = _initial_states(mats, u0, x0, v0, npad)
-        pad = nb * LANES - n_config
+        if sparse is None:
+            nb, width = -(-n_config // LANES), LANES
+        else:
+            nb, width = sparse_block_width(n_config)
+        self.n_blocks, self.width = nb, width
+        pad = nb * width - n_config
 
         def lanes(arr: np.ndarray) -> np.ndarray:
-            arr = arr[..., :n]
             if pad:
                 arr = np.concatenate([arr, np.repeat(arr[-1:], pad, axis=0)])
-            return _to_lanes(arr, nb)
+            return _to_lanes(arr, nb, width)
 
-        self.PuT, self.PsT = lanes(PuT), lanes(PsT)
-        self.PrT = lanes(PrT) if scheme.alpha != 0.0 else np.zeros((nb, 0, n, LANES))
-        self.xs = tuple(lanes(z) for z in xs)
+        if sparse is None:
+            PuT, PsT, PrT, self.coef, npad = _step_maps(mats, dt, scheme)
+            self.PuT, self.PsT = lanes(PuT[..., :n]), lanes(PsT[..., :n])
+            self.PrT = lanes(PrT[..., :n]) if scheme.alpha != 0.0 else np.zeros((nb, 0, n, LANES))
+            self.SI, self.SN = np.zeros((0, 2), np.int64), np.zeros(4, np.int64)
+            self.SV = np.zeros((nb, 0, width))
+        else:
+            self.coef = step_coefficients(scheme.beta, scheme.gamma, scheme.alpha, dt)
+            npad = padded_length(n)
+            self.PuT = self.PsT = self.PrT = np.zeros((nb, 0, n, width))
+            self.SI, self.SN, self.SV = sparse.index, sparse.counts, lanes(sparse.values)
+        xs = _initial_states(mats, u0, x0, v0, npad)
+        self.xs = tuple(lanes(z[..., :n]) for z in xs)
         self.wb = wb if weighted else np.zeros(0, np.int64)
         nw = self.wb.size
-        self.zf = np.zeros((nb, sos.shape[0], 2, nw, LANES))
-        self.ring = np.zeros((nb, window if weighted else 1, nw, LANES))
-        self.acc = np.zeros((nb, N_ACC, n, LANES))
+        self.zf = np.zeros((nb, sos.shape[0], 2, nw, width))
+        self.ring = np.zeros((nb, window if weighted else 1, nw, width))
+        self.acc = np.zeros((nb, N_ACC, n, width))
         self.acc[:, W_WINMAX] = -math.inf
         self.ist = np.zeros((nb, N_IST), dtype=np.int64)
 
     def advance(self, Y, Yd, start, sos, stat_from):
         _lanes_compiled(
-            self.PuT, self.PsT, self.PrT, self.coef, Y, Yd, start, *self.xs, sos, self.wb,
-            self.zf, self.ring, self.acc, self.ist, stat_from,
+            self.PuT, self.PsT, self.PrT, self.SI, self.SN, self.SV, self.coef, Y, Yd, start,
+            *self.xs, sos, self.wb, self.zf, self.ring, self.acc, self.ist, stat_from,
         )  # fmt: skip
 
     def finite(self) -> np.ndarray:
-        ok = np.all(np.isfinite(np.concatenate(self.xs, axis=1)), axis=1)  # (nb, LANES)
+        ok = np.all(np.isfinite(np.concatenate(self.xs, axis=1)), axis=1)  # (nb, width)
         return ok.reshape(-1)[: self.n_config]
 
     def n_stat(self) -> int:
@@ -636,13 +713,44 @@ class _LaneRun:
         return self.ist[0]
 
     def state_of(self, b: int):
-        blk, q = divmod(b, LANES)
+        blk, q = divmod(b, self.width)
         return self.acc[blk, :, :, q], self.ist[blk]
 
     def acc_all(self) -> np.ndarray:
         """Every configuration's accumulators, (N_ACC, n, B) (a copy; padding dropped)."""
-        acc = np.moveaxis(self.acc, 0, -2)  # (N_ACC, n, nb, LANES)
+        acc = np.moveaxis(self.acc, 0, -2)  # (N_ACC, n, nb, width)
         return acc.reshape(acc.shape[:2] + (-1,))[:, :, : self.n_config]
+
+
+#: The layouts of :func:`batch_ride_metrics`.
+LAYOUTS = ("auto", "sparse", "lanes", "bodies")
+
+
+def _choose_layout(layout: str, mats, dt: float, scheme: NewmarkScheme):
+    """(layout that runs, sparse record or None) for the ``layout`` asked for."""
+    if layout in ("lanes", "bodies"):
+        return layout, None
+    if layout == "auto" and mats["mass"].shape[0] < SPARSE_MIN_CONFIGS:
+        return "lanes", None
+    sparse = _sparse_maps(mats, dt, scheme)
+    if sparse is not None:
+        return "sparse", sparse
+    if layout == "sparse":
+        raise ParameterError(
+            "layout='sparse' needs a symmetric positive definite effective mass matrix "
+            "M + (1 + alpha)(gamma dt C + beta dt^2 K) in every configuration; use "
+            "layout='lanes' (dense maps) for these matrices"
+        )
+    return "lanes", None
+
+
+def _sparse_maps(mats, dt: float, scheme: NewmarkScheme):
+    """The sparse step record of the stack (:func:`wheelvib.analysis.step.sparse_step_maps`),
+    or None where the factor does not apply."""
+    return sparse_step_maps(
+        mats["mass"], mats["damping"], mats["stiffness"], mats["input_stiffness"],
+        mats["input_damping"], scheme.beta, scheme.gamma, scheme.alpha, dt,
+    )  # fmt: skip
 
 
 # ----------------------------------------------------------------------------- public API
@@ -659,7 +767,7 @@ def batch_ride_metrics(
     f_interest_hz: float = 30.0,
     progress=None,
     bodies: Sequence[str] | None = None,
-    layout: str = "lanes",
+    layout: str = "auto",
 ) -> BatchRideMetrics:
     """ISO 2631-1 metrics of B configurations ridden over the same road, in one kernel call.
 
@@ -699,12 +807,17 @@ def batch_ride_metrics(
         Bodies whose weighted metrics (a_w, VDV, MTVV, crest factor, peak |a_w|) are
         computed; the others' are NaN (their weighting filter does not run). Default: every
         body. The unweighted peaks and r.m.s. cover every body in any case.
-    layout : {"lanes", "bodies"}
-        ``"lanes"`` (default): LANES configurations side by side in the vector lanes
-        (:func:`_lanes_core`); ``"bodies"``: each configuration by the single-run fused
-        kernel (one lane per body, :func:`wheelvib.analysis.fused._fused_core`). The two
-        give the same numbers bit for bit (tested); ``"bodies"`` is kept for that check
-        and for ``benchmarks/speed.py``.
+    layout : {"auto", "sparse", "lanes", "bodies"}
+        ``"sparse"``: up to :data:`SPARSE_MAX_LANES` configurations side by side in the
+        vector lanes, the step's solve by the sparse LDL^T factor of M_eff
+        (:func:`wheelvib.analysis.step.solve_sparse`; a ParameterError where it does not
+        apply: M_eff not symmetric positive definite); ``"lanes"``: LANES configurations
+        side by side with the dense step maps (:func:`_lanes_core`); ``"bodies"``: each
+        configuration by the single-run fused kernel (one lane per body,
+        :func:`wheelvib.analysis.fused._fused_core`). ``"lanes"`` and ``"bodies"`` give the
+        same numbers bit for bit (tested); ``"sparse"`` adds other sums and equals them to
+        round-off (tested to 1e-12). ``"auto"`` (default): ``"sparse"`` where it applies,
+        else ``"lanes"``. The layout that ran is the result's ``layout``.
 
     Returns
     -------
@@ -727,8 +840,8 @@ def batch_ride_metrics(
     n_config, n = mats["mass"].shape[0], len(body_names)
     if not math.isfinite(float(start_s)):
         raise ParameterError(f"start_s must be finite, got {start_s!r}")
-    if layout not in ("lanes", "bodies"):
-        raise ParameterError(f"layout must be 'lanes' or 'bodies', got {layout!r}")
+    if layout not in LAYOUTS:
+        raise ParameterError(f"layout must be one of {', '.join(LAYOUTS)}, got {layout!r}")
     if bodies is None:
         wb = np.arange(n, dtype=np.int64)
     else:
@@ -765,8 +878,10 @@ def batch_ride_metrics(
             window = window_samples(tau_s, fs)
             sos = weighting_sections(weighting, fs)
             u0 = np.concatenate([chunk.displacement_m[0], chunk.velocity_m_s[0]])
-            make = _LaneRun if layout == "lanes" else _BodyRun
-            run = make(mats, dt, scheme, u0, x0, v0, sos, window, weighting is not None, wb)
+            ran, sparse = _choose_layout(layout, mats, dt, scheme)
+            make = _BodyRun if ran == "bodies" else _LaneRun
+            args = (mats, dt, scheme, u0, x0, v0, sos, window, weighting is not None, wb)
+            run = make(*args, sparse=sparse) if sparse is not None else make(*args)
             start = 1
         else:
             start = 0
@@ -828,4 +943,5 @@ def batch_ride_metrics(
         peak_acceleration_m_s2=values["peak_acceleration_m_s2"],
         rms_acceleration_m_s2=values["rms_acceleration_m_s2"],
         warnings=tuple(warns),
+        layout=ran,
     )

@@ -124,6 +124,8 @@ signed indices only, and LLVM cannot prove a sum with the run-time n non-negativ
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from wheelvib.jit import njit_inline
@@ -138,13 +140,18 @@ __all__ = [
     "STEP_CX",
     "STEP_DT",
     "STEP_GV",
+    "SPARSE_LANES",
     "STEP_ONEP",
+    "SparseStepMaps",
     "correct",
     "finish",
+    "factor_solve",
     "predict",
     "padded_length",
     "solve",
     "solve_lanes",
+    "solve_sparse",
+    "sparse_step_maps",
     "step_coefficients",
 ]
 
@@ -573,3 +580,234 @@ def solve_lanes(PuT, PsT, PrT, c, U, U2, k, xt, vt, r, an):  # pragma: no cover 
     for i in range(4 * (n // 4), n):
         s0 = _row1(PuT, PsT, U, U2, k, xt, vt, i)
         _store_lanes(an, i, _hht_lanes(PrT, r, onep, alpha, i, s0))
+
+
+# ----------------------------------------------------------------------------- sparse factor
+#: Configurations side by side in the sparse solve (:func:`solve_sparse`): a compile-time
+#: constant, so that each update's lane loop is unrolled into 16 AVX2 instructions. The
+#: bare step measured 8 ns per configuration-step at 64 lanes, 15 at 32 and 30 at 16, and
+#: 46 at 64 lanes counted at run time (the updates of a step are chained through memory:
+#: the wider the block, the more independent work per dependent update).
+SPARSE_LANES = 64
+
+#: Row counts of a sparse step record (:class:`SparseStepMaps`), by index.
+SP_INPUTS, SP_STATE, SP_MASS, SP_FACTOR = range(4)
+
+
+@dataclass(frozen=True)
+class SparseStepMaps:
+    """The step's solve by a sparse LDL^T factor of M_eff, for B configurations that share
+    the sparsity of M, C, K, K0, C0 (:func:`sparse_step_maps`; read by :func:`solve_sparse`).
+
+    Attributes
+    ----------
+    index : ndarray of int64, shape (rows, 2)
+        (row i, column j) of every entry, natural body (and input) indices, in four groups
+        of ``counts``: input terms (i, input j), state terms (i, j), mass terms of the HHT
+        term (i, j; none for plain Newmark) and the factor's entries L[i, j] in elimination
+        order (column by column of the ordering, each column's rows in order).
+    counts : ndarray of int64, shape (4,)
+        Entries of each group (``SP_INPUTS``, ``SP_STATE``, ``SP_MASS``, ``SP_FACTOR``).
+    values : ndarray, shape (B, n_values)
+        Per configuration: (K0, C0) of each input entry, (K, C) of each state entry, M of
+        each mass entry, L of each factor entry, then 1 / D of each body (natural order).
+    order : tuple of int
+        The elimination order (minimum degree on the union pattern of M_eff).
+    """
+
+    index: np.ndarray
+    counts: np.ndarray
+    values: np.ndarray
+    order: tuple[int, ...]
+
+    @property
+    def n_values(self) -> int:
+        return int(self.values.shape[1])
+
+
+def _minimum_degree(pattern: np.ndarray) -> list[int]:
+    """Greedy minimum-degree elimination order of a symmetric pattern (ties: lowest index);
+    the graph of the eliminated node's neighbours becomes a clique (the factor's fill)."""
+    n = pattern.shape[0]
+    adj = [set(np.flatnonzero(pattern[i])) - {i} for i in range(n)]
+    alive = set(range(n))
+    order = []
+    while alive:
+        i = min(alive, key=lambda q: (len(adj[q] & alive), q))
+        nb = adj[i] & alive
+        for a in nb:
+            adj[a] |= nb - {a}
+        order.append(i)
+        alive.remove(i)
+    return order
+
+
+def _ldl(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """LDL^T of a stack of symmetric matrices (B, n, n), unit lower L, without pivoting."""
+    nb, n, _ = A.shape
+    L = np.zeros_like(A)
+    D = np.zeros((nb, n))
+    for j in range(n):
+        ld = L[:, j, :j] * D[:, :j]
+        D[:, j] = A[:, j, j] - np.einsum("bk,bk->b", ld, L[:, j, :j])
+        L[:, j, j] = 1.0
+        if j + 1 < n:
+            t = A[:, j + 1 :, j] - np.einsum("bik,bk->bi", L[:, j + 1 :, :j], ld)
+            L[:, j + 1 :, j] = t / D[:, j, None]
+    return L, D
+
+
+def sparse_step_maps(
+    mass, damping, stiffness, input_stiffness, input_damping, beta, gamma, alpha, dt
+) -> SparseStepMaps | None:
+    """The sparse record of :func:`solve_sparse` for a stack of configurations, or None.
+
+    Solves M_eff a_{n+1} = (1 + alpha)(K0 y + C0 y' - C v~ - K x~) - alpha M r_n (module
+    docstring) by the LDL^T factor of M_eff = M + (1 + alpha)(gamma dt C + beta dt^2 K) in
+    a minimum-degree order of the union of the configurations' patterns: the right-hand side
+    by the nonzero entries of K0, C0, K, C (and M for HHT), then forward substitution, the
+    diagonal, back substitution. For the 13-DOF model, 39 state, 4 input and 16 factor
+    entries: about 190 multiply-adds a step against the dense maps' 13 x 34 = 442, and the
+    same count for every configuration, so B configurations run side by side in the vector
+    lanes (:func:`solve_sparse`). The result equals the dense solve to round-off (the sums
+    are other sums), not bit for bit.
+
+    None (use the dense maps) where the factor does not apply: M_eff not symmetric to
+    round-off, or a pivot of the factor not positive and finite (M_eff not positive
+    definite), or a check solve off the dense one by more than 1e-10 relative.
+
+    Parameters
+    ----------
+    mass, damping, stiffness : ndarray, shape (B, n, n)
+    input_stiffness, input_damping : ndarray, shape (B, n, p)
+    beta, gamma, alpha, dt : float
+        Newmark parameters, HHT alpha (0: plain Newmark) and the time step [s].
+    """
+    M, C, K = (np.asarray(a, dtype=float) for a in (mass, damping, stiffness))
+    K0, C0 = np.asarray(input_stiffness, dtype=float), np.asarray(input_damping, dtype=float)
+    nb, n, _ = M.shape
+    onep = 1.0 + alpha
+    meff = M + onep * (gamma * dt * C + beta * dt * dt * K)
+    scale = np.max(np.abs(meff), axis=(1, 2), keepdims=True)
+    if not np.all(np.isfinite(meff)) or np.any(
+        np.abs(meff - np.swapaxes(meff, 1, 2)) > 8 * np.finfo(float).eps * scale
+    ):
+        return None
+    order = _minimum_degree(np.any(meff != 0, axis=0))
+    perm = np.array(order)
+    Ap = meff[:, perm][:, :, perm]
+    low = np.tril(Ap)
+    L, D = _ldl(low + np.swapaxes(np.tril(low, -1), 1, 2))  # symmetric from the lower part
+    if not (np.all(np.isfinite(L)) and np.all(np.isfinite(D)) and np.all(D > 0)):
+        return None
+    index: list[tuple[int, int]] = []
+    cols: list[np.ndarray] = []
+    counts = np.zeros(4, dtype=np.int64)
+    for i, j in zip(*np.nonzero(np.any((K0 != 0) | (C0 != 0), axis=0)), strict=True):
+        index.append((int(i), int(j)))
+        cols += [K0[:, i, j], C0[:, i, j]]
+    counts[SP_INPUTS] = len(index)
+    for i, j in zip(*np.nonzero(np.any((K != 0) | (C != 0), axis=0)), strict=True):
+        index.append((int(i), int(j)))
+        cols += [K[:, i, j], C[:, i, j]]
+    counts[SP_STATE] = len(index) - counts[SP_INPUTS]
+    if alpha != 0.0:
+        for i, j in zip(*np.nonzero(np.any(M != 0, axis=0)), strict=True):
+            index.append((int(i), int(j)))
+            cols.append(M[:, i, j])
+        counts[SP_MASS] = len(index) - counts[:2].sum()
+    for jj in range(n):
+        for ii in range(jj + 1, n):
+            if np.any(L[:, ii, jj] != 0.0):
+                index.append((int(perm[ii]), int(perm[jj])))
+                cols.append(L[:, ii, jj])
+    counts[SP_FACTOR] = len(index) - counts[:3].sum()
+    dinv = np.empty((nb, n))
+    dinv[:, perm] = 1.0 / D
+    values = np.concatenate([np.stack(cols, axis=1), dinv], axis=1)
+    maps = SparseStepMaps(np.array(index, dtype=np.int64).reshape(-1, 2), counts, values,
+                          tuple(int(q) for q in order))  # fmt: skip
+    rhs = np.random.default_rng(0).normal(size=(nb, n))
+    ref = np.linalg.solve(meff, rhs[..., None])[..., 0]
+    got = factor_solve(maps, rhs)
+    if not np.all(np.abs(got - ref) <= 1e-10 * np.max(np.abs(ref), axis=1, keepdims=True)):
+        return None
+    return maps
+
+
+def factor_solve(maps: SparseStepMaps, rhs: np.ndarray) -> np.ndarray:
+    """M_eff^-1 rhs of every configuration by the record's factor (numpy; rhs (B, n)): the
+    forward substitution, diagonal and back substitution of :func:`solve_sparse`."""
+    z = np.array(rhs, dtype=float)
+    c = maps.counts
+    e0 = int(c[:3].sum())
+    v0 = int(2 * c[SP_INPUTS] + 2 * c[SP_STATE] + c[SP_MASS])
+    nf = int(c[SP_FACTOR])
+    idx, val = maps.index, maps.values
+    for t in range(nf):
+        i, j = idx[e0 + t]
+        z[:, i] -= val[:, v0 + t] * z[:, j]
+    z *= val[:, v0 + nf :]
+    for t in range(nf - 1, -1, -1):
+        i, j = idx[e0 + t]
+        z[:, j] -= val[:, v0 + t] * z[:, i]
+    return z
+
+
+@njit_inline
+def solve_sparse(SI, SN, SV, c, U, U2, k, xt, vt, r, an):  # pragma: no cover - compiled
+    """The solve of W configurations side by side by the sparse factor (the record of
+    :class:`SparseStepMaps`: ``SI`` its index, ``SN`` its counts, ``SV`` (n_values, W) its
+    values, each configuration in its lane); state arrays (n, W), base inputs U, U2 (N, p)
+    shared by the lanes. Right-hand side (inputs, then the state, times 1 + alpha, then the
+    HHT mass terms), forward substitution, diagonal, back substitution; each an update of W
+    independent lanes (a loop the compiler vectorises). No branch (module docstring)."""
+    n = an.shape[0]
+    w = SPARSE_LANES  # a compile-time constant: the lane loops unroll (5x faster)
+    onep = c[STEP_ONEP]
+    alpha = c[STEP_ALPHA]
+    for i in range(n):
+        for q in range(w):
+            an[i, q] = 0.0
+    e = 0
+    v = 0
+    for _ in range(SN[SP_INPUTS]):
+        i = SI[e, 0]
+        j = SI[e, 1]
+        u = U[k, j]
+        d = U2[k, j]
+        for q in range(w):
+            an[i, q] = (an[i, q] + SV[v, q] * u) + SV[v + 1, q] * d
+        e += 1
+        v += 2
+    for _ in range(SN[SP_STATE]):
+        i = SI[e, 0]
+        j = SI[e, 1]
+        for q in range(w):
+            an[i, q] = (an[i, q] - SV[v, q] * xt[j, q]) - SV[v + 1, q] * vt[j, q]
+        e += 1
+        v += 2
+    for i in range(n):
+        for q in range(w):
+            an[i, q] = an[i, q] * onep
+    for _ in range(SN[SP_MASS]):
+        i = SI[e, 0]
+        j = SI[e, 1]
+        for q in range(w):
+            an[i, q] = an[i, q] - SV[v, q] * (alpha * r[j, q])
+        e += 1
+        v += 1
+    nf = SN[SP_FACTOR]
+    for t in range(nf):
+        i = SI[e + t, 0]
+        j = SI[e + t, 1]
+        for q in range(w):
+            an[i, q] = an[i, q] - SV[v + t, q] * an[j, q]
+    for i in range(n):
+        for q in range(w):
+            an[i, q] = an[i, q] * SV[v + nf + i, q]
+    for t in range(nf - 1, -1, -1):
+        i = SI[e + t, 0]
+        j = SI[e + t, 1]
+        for q in range(w):
+            an[j, q] = an[j, q] - SV[v + t, q] * an[i, q]
