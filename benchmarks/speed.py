@@ -369,13 +369,16 @@ def bench_batch_time(quick: bool) -> dict:
     chunks = list(iter_road_inputs(model, road, 1.0, 10.0, 1e-3))
     t_road = time.perf_counter() - t0
     n = sum(c.n_samples for c in chunks)
-    # the three layouts interleaved, so that a shared machine's load hits them alike:
-    # configuration lanes (the default), body lanes (each configuration by the single-run
-    # fused kernel), configuration lanes weighting two bodies (what the sweep's
-    # seat_a_w/head_a_w outputs need)
+    # the layouts interleaved, so that a shared machine's load hits them alike: the
+    # default (layout="auto": the sparse factor's 64 configuration lanes for these 1,000),
+    # the dense configuration lanes, body lanes (each configuration by the single-run
+    # fused kernel), and the default and dense lanes weighting two bodies (what the
+    # sweep's seat_a_w/head_a_w outputs need)
     variants = {
+        "default": {},
         "lanes": {"layout": "lanes"},
         "bodies": {"layout": "bodies"},
+        "two_bodies": {"bodies": ["seat", "head"]},
         "lanes_two_bodies": {"layout": "lanes", "bodies": ["seat", "head"]},
     }
     for kw in variants.values():  # compile / cache load
@@ -386,9 +389,9 @@ def bench_batch_time(quick: bool) -> dict:
             t0 = time.perf_counter()
             out = batch_time.batch_ride_metrics(stack, chunks, x0="static", **kw)
             runs[name].append(time.perf_counter() - t0)
-            if name == "lanes":
+            if name == "default":
                 res = out
-    times = runs["lanes"]
+    times = runs["default"]
     t_batch = statistics.median(times)
     t_variant = {k: statistics.median(v) for k, v in runs.items()}
     # Python loops over single runs of the same configurations
@@ -444,6 +447,7 @@ def bench_batch_time(quick: bool) -> dict:
             k: v / (n_cfg * n) * 1e6 for k, v in t_variant.items()
         },
         "layouts_s_repeats": runs,
+        "default_layout": res.layout,
         "textbook_over_layouts": {k: tb / (v / (n_cfg * n) * 1e6) for k, v in t_variant.items()},
         "loop_configs": int(n_loop),
     }
@@ -511,6 +515,7 @@ def report_lines(results: dict) -> list[str]:
                     f"{k} {v:.3f} ({b['textbook_over_layouts'][k]:.0f}x)" for k, v in lay.items()
                 )
                 + f"; body lanes / configuration lanes {lay['bodies'] / lay['lanes']:.2f}"
+                + f"; the default is {b.get('default_layout', 'lanes')}"
             )
         sp = b.get("split_us_per_configuration_step")
         if sp:

@@ -16,7 +16,15 @@ m = round(tau fs) squared values per weighted body (B x m x n doubles: 104 MB fo
 configurations of the 13-DOF model at 1 kHz, 16 MB when two bodies are weighted), plus one
 chunk of wheel inputs shared by all. No (B, N, n) array exists.
 
-Layout. The default kernel (:func:`_lanes_core`, ``layout="lanes"``) steps LANES = 4
+Layouts. From :data:`SPARSE_MIN_CONFIGS` configurations on, the default
+(``layout="auto"``) is ``"sparse"``: SPARSE_LANES = 64 configurations side by side, the
+step's solve by the sparse LDL^T factor of M_eff shared in pattern by all of them
+(:func:`wheelvib.analysis.step.solve_sparse`: about 190 multiply-adds a step for the 13-DOF
+model against the dense maps' 442, each one update of 64 lanes), the rest of the kernel
+that of the dense lanes below (the same :func:`_lanes_core`). Its numbers equal the dense
+layouts' to round-off (tested to 5e-12), not bit for bit. Where the factor does not apply
+(M_eff not symmetric positive definite) or for fewer configurations, ``"auto"`` is
+``"lanes"``. The dense kernel (:func:`_lanes_core`, ``layout="lanes"``) steps LANES = 4
 configurations side by side, the configuration the innermost, contiguous axis of every
 array: the step by the lane helpers of :mod:`wheelvib.analysis.step`, then the weighting and
 metric reductions of :func:`wheelvib.analysis.fused._fused_core`; the solve's multiply-adds
@@ -158,9 +166,13 @@ def _lanes_core(
     ist,
     stat_from,
 ):  # pragma: no cover - compiled
-    """:func:`wheelvib.analysis.fused._fused_core` (linear) for LANES configurations side by
-    side: every array's last axis is the configuration (lane). Step maps ``PuT``
-    (2 p, n, LANES), ``PsT`` (2 n, n, LANES), ``PrT`` (n or 0, n, LANES); state (n, LANES);
+    """:func:`wheelvib.analysis.fused._fused_core` (linear) for a block of configurations
+    side by side: every array's last axis is the configuration (lane), LANES of them with
+    the dense maps, SPARSE_LANES with the sparse record (``SI``, ``SN``, ``SV`` (n_values,
+    SPARSE_LANES) of :class:`wheelvib.analysis.step.SparseStepMaps`; empty for the dense
+    maps, whose ``PuT``, ``PsT`` are then empty). The description below is the dense one's.
+
+    Step maps ``PuT`` (2 p, n, LANES), ``PsT`` (2 n, n, LANES), ``PrT`` (n or 0, n, LANES); state (n, LANES);
     ``wb`` the bodies whose weighted acceleration is reduced (nw of them: ``zf``
     (n_sec, 2, nw, LANES), ``ring`` (m, nw, LANES)); ``acc`` (N_ACC, n, LANES) with the
     weighted rows at the bodies' indices; ``ist`` (N_IST,) shared by the lanes.
@@ -808,8 +820,8 @@ def batch_ride_metrics(
         computed; the others' are NaN (their weighting filter does not run). Default: every
         body. The unweighted peaks and r.m.s. cover every body in any case.
     layout : {"auto", "sparse", "lanes", "bodies"}
-        ``"sparse"``: up to :data:`SPARSE_MAX_LANES` configurations side by side in the
-        vector lanes, the step's solve by the sparse LDL^T factor of M_eff
+        ``"sparse"``: :data:`~wheelvib.analysis.step.SPARSE_LANES` (64) configurations
+        side by side in the vector lanes, the step's solve by the sparse LDL^T factor of M_eff
         (:func:`wheelvib.analysis.step.solve_sparse`; a ParameterError where it does not
         apply: M_eff not symmetric positive definite); ``"lanes"``: LANES configurations
         side by side with the dense step maps (:func:`_lanes_core`); ``"bodies"``: each
