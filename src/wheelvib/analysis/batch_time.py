@@ -172,8 +172,8 @@ def _lanes_core(
     SPARSE_LANES) of :class:`wheelvib.analysis.step.SparseStepMaps`; empty for the dense
     maps, whose ``PuT``, ``PsT`` are then empty). The description below is the dense one's.
 
-    Step maps ``PuT`` (2 p, n, LANES), ``PsT`` (2 n, n, LANES), ``PrT`` (n or 0, n, LANES); state (n, LANES);
-    ``wb`` the bodies whose weighted acceleration is reduced (nw of them: ``zf``
+    Step maps ``PuT`` (2 p, n, LANES), ``PsT`` (2 n, n, LANES), ``PrT`` (n or 0, n, LANES);
+    state (n, LANES); ``wb`` the bodies whose weighted acceleration is reduced (nw of them: ``zf``
     (n_sec, 2, nw, LANES), ``ring`` (m, nw, LANES)); ``acc`` (N_ACC, n, LANES) with the
     weighted rows at the bodies' indices; ``ist`` (N_IST,) shared by the lanes.
 
