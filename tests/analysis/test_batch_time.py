@@ -328,15 +328,23 @@ def test_sparse_layout_weights_only_asked_bodies(wide, lane_road):
             np.testing.assert_array_equal(got, ref)
 
 
-def test_auto_layout_choice_and_sparse_refusal(paper_model, varied, lane_road):
-    stack, _ = varied  # 10 configurations: fewer than SPARSE_MIN_CONFIGS
-    res = batch_time.batch_ride_metrics(stack, lane_road, x0="static", check=False)
-    assert res.layout == "lanes"
-    forced = batch_time.batch_ride_metrics(
-        stack, lane_road, x0="static", check=False, layout="sparse"
-    )
-    assert forced.layout == "sparse"  # one padded block of SPARSE_LANES
-    np.testing.assert_allclose(forced.a_w_m_s2, res.a_w_m_s2, rtol=5e-12)
+def test_auto_layout_choice_and_sparse_refusal(paper_model, varied, wide, lane_road):
+    stack, _ = varied  # 10 configurations: one block of 16 lanes
+    kw = dict(x0="static", check=False)
+    res = batch_time.batch_ride_metrics(stack, lane_road, **kw)
+    assert res.layout == "sparse"
+    dense = batch_time.batch_ride_metrics(stack, lane_road, layout="lanes", **kw)
+    np.testing.assert_allclose(res.a_w_m_s2, dense.a_w_m_s2, rtol=5e-12)
+    # a configuration's numbers do not depend on its neighbours nor on the block width:
+    # the first 10 of 70 (blocks of 16) and of 140 (blocks of 64) equal the 10 alone,
+    # bit for bit (what makes a sweep's local, grouped and Dask paths equal)
+    first = [stack.system(i) for i in range(10)]
+    many = first + [wide.system(i) for i in range(wide.n_config)] * 2  # 150: blocks of 64
+    for systems in (first + [wide.system(i) for i in range(20)], many):
+        got = batch_time.batch_ride_metrics(systems, lane_road, **kw)
+        assert got.layout == "sparse"
+        for key in batch_time.METRICS:
+            np.testing.assert_array_equal(getattr(got, key)[:10], getattr(res, key), key)
     # a non-symmetric damping matrix: no LDL^T factor; "auto" falls back to the dense
     # maps, "sparse" refuses by name
     s = assemble(paper_model)

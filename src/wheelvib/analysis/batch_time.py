@@ -16,15 +16,18 @@ m = round(tau fs) squared values per weighted body (B x m x n doubles: 104 MB fo
 configurations of the 13-DOF model at 1 kHz, 16 MB when two bodies are weighted), plus one
 chunk of wheel inputs shared by all. No (B, N, n) array exists.
 
-Layouts. From :data:`SPARSE_MIN_CONFIGS` configurations on, the default
-(``layout="auto"``) is ``"sparse"``: SPARSE_LANES = 64 configurations side by side, the
-step's solve by the sparse LDL^T factor of M_eff shared in pattern by all of them
-(:func:`wheelvib.analysis.step.solve_sparse`: about 190 multiply-adds a step for the 13-DOF
-model against the dense maps' 442, each one update of 64 lanes), the rest of the kernel
-that of the dense lanes below (the same :func:`_lanes_core`). Its numbers equal the dense
-layouts' to round-off (tested to 5e-12), not bit for bit. Where the factor does not apply
-(M_eff not symmetric positive definite) or for fewer configurations, ``"auto"`` is
-``"lanes"``. The dense kernel (:func:`_lanes_core`, ``layout="lanes"``) steps LANES = 4
+Layouts. The default (``layout="auto"``) is ``"sparse"``: 64 configurations side by side (16
+in batches of fewer than 128), the step's solve by the sparse LDL^T factor of M_eff shared
+in pattern by all of them (:func:`wheelvib.analysis.step.solve_sparse`: about 190 multiply-
+adds a step for the 13-DOF model against the dense maps' 442, each one update of the block's
+lanes), the rest of the kernel that of the dense lanes below (the same :func:`_lanes_core`).
+A configuration's numbers do not depend on the others in the batch nor on the block width
+(tested bit for bit; strictly: on the batch's union pattern of M_eff, whose elimination
+order it sets, which is the model's for every batch of one model unless a link's stiffness
+and damping are both exactly zero in every configuration), and equal the dense layouts' to
+round-off (tested to 5e-12), not bit for bit. Where the factor does not apply (M_eff not
+symmetric positive definite) ``"auto"`` is ``"lanes"``. The dense kernel
+(:func:`_lanes_core`, ``layout="lanes"``) steps LANES = 4
 configurations side by side, the configuration the innermost, contiguous axis of every
 array: the step by the lane helpers of :mod:`wheelvib.analysis.step`, then the weighting and
 metric reductions of :func:`wheelvib.analysis.fused._fused_core`; the solve's multiply-adds
@@ -88,6 +91,7 @@ from wheelvib.analysis.newmark import NewmarkScheme, get_scheme, spectral_radius
 from wheelvib.analysis.step import (
     LANES,
     SPARSE_LANES,
+    SPARSE_LANES_SMALL,
     STEP_ALPHA,
     correct,
     finish,
@@ -95,6 +99,7 @@ from wheelvib.analysis.step import (
     predict,
     solve_lanes,
     solve_sparse,
+    solve_sparse_small,
     sparse_step_maps,
     step_coefficients,
 )
@@ -235,8 +240,10 @@ def _lanes_core(
     for k in range(U.shape[0]):
         if k > 0 or start == 0:
             predict(c, xf, vf, af, xtf, vtf, anf)
-            if sparse:
+            if sparse and width == SPARSE_LANES:
                 solve_sparse(SI, SN, SV, c, U, U2, k, xt, vt, r, an)
+            elif sparse:
+                solve_sparse_small(SI, SN, SV, c, U, U2, k, xt, vt, r, an)
             else:
                 solve_lanes(PuTf, PsTf, PrT, c, U, U2, k, xt, vt, r, an)
             correct(c, xf, vf, xtf, vtf, anf)
@@ -655,14 +662,13 @@ def _to_lanes(arr: np.ndarray, n_blocks: int, width: int = LANES) -> np.ndarray:
 
 def sparse_block_width(n_config: int) -> tuple[int, int]:
     """(blocks, lanes) of the sparse layout for ``n_config`` configurations: blocks of
-    :data:`~wheelvib.analysis.step.SPARSE_LANES` (a compile-time constant of the solve; the
-    last block padded with copies of the last configuration)."""
-    return -(-n_config // SPARSE_LANES), SPARSE_LANES
-
-
-#: Fewest configurations for which ``layout="auto"`` takes the sparse layout: below it the
-#: padding of the one block of SPARSE_LANES costs more than the dense maps' four lanes.
-SPARSE_MIN_CONFIGS = 24
+    :data:`~wheelvib.analysis.step.SPARSE_LANES` (64) from two such blocks on, else of
+    SPARSE_LANES_SMALL (16: less padding, and two blocks for two cores from 17
+    configurations); the last block padded with copies of the last configuration. The
+    width does not change a configuration's numbers (:func:`wheelvib.analysis.step.
+    _sparse_solver`)."""
+    width = SPARSE_LANES if n_config >= 2 * SPARSE_LANES else SPARSE_LANES_SMALL
+    return -(-n_config // width), width
 
 
 class _LaneRun:
@@ -742,8 +748,6 @@ def _choose_layout(layout: str, mats, dt: float, scheme: NewmarkScheme):
     """(layout that runs, sparse record or None) for the ``layout`` asked for."""
     if layout in ("lanes", "bodies"):
         return layout, None
-    if layout == "auto" and mats["mass"].shape[0] < SPARSE_MIN_CONFIGS:
-        return "lanes", None
     sparse = _sparse_maps(mats, dt, scheme)
     if sparse is not None:
         return "sparse", sparse
@@ -828,7 +832,8 @@ def batch_ride_metrics(
         configuration by the single-run fused kernel (one lane per body,
         :func:`wheelvib.analysis.fused._fused_core`). ``"lanes"`` and ``"bodies"`` give the
         same numbers bit for bit (tested); ``"sparse"`` adds other sums and equals them to
-        round-off (tested to 1e-12). ``"auto"`` (default): ``"sparse"`` where it applies,
+        round-off (tested to 5e-12; a configuration's numbers do not depend on the other
+        configurations of the batch). ``"auto"`` (default): ``"sparse"`` where it applies,
         else ``"lanes"``. The layout that ran is the result's ``layout``.
 
     Returns

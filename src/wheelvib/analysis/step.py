@@ -141,6 +141,7 @@ __all__ = [
     "STEP_DT",
     "STEP_GV",
     "SPARSE_LANES",
+    "SPARSE_LANES_SMALL",
     "STEP_ONEP",
     "SparseStepMaps",
     "correct",
@@ -151,6 +152,7 @@ __all__ = [
     "solve",
     "solve_lanes",
     "solve_sparse",
+    "solve_sparse_small",
     "sparse_step_maps",
     "step_coefficients",
 ]
@@ -589,6 +591,7 @@ def solve_lanes(PuT, PsT, PrT, c, U, U2, k, xt, vt, r, an):  # pragma: no cover 
 #: 46 at 64 lanes counted at run time (the updates of a step are chained through memory:
 #: the wider the block, the more independent work per dependent update).
 SPARSE_LANES = 64
+SPARSE_LANES_SMALL = 16
 
 #: Row counts of a sparse step record (:class:`SparseStepMaps`), by index.
 SP_INPUTS, SP_STATE, SP_MASS, SP_FACTOR = range(4)
@@ -754,60 +757,73 @@ def factor_solve(maps: SparseStepMaps, rhs: np.ndarray) -> np.ndarray:
     return z
 
 
-@njit_inline
-def solve_sparse(SI, SN, SV, c, U, U2, k, xt, vt, r, an):  # pragma: no cover - compiled
-    """The solve of W configurations side by side by the sparse factor (the record of
-    :class:`SparseStepMaps`: ``SI`` its index, ``SN`` its counts, ``SV`` (n_values, W) its
-    values, each configuration in its lane); state arrays (n, W), base inputs U, U2 (N, p)
-    shared by the lanes. Right-hand side (inputs, then the state, times 1 + alpha, then the
-    HHT mass terms), forward substitution, diagonal, back substitution; each an update of W
-    independent lanes (a loop the compiler vectorises). No branch (module docstring)."""
-    n = an.shape[0]
-    w = SPARSE_LANES  # a compile-time constant: the lane loops unroll (5x faster)
-    onep = c[STEP_ONEP]
-    alpha = c[STEP_ALPHA]
-    for i in range(n):
-        for q in range(w):
-            an[i, q] = 0.0
-    e = 0
-    v = 0
-    for _ in range(SN[SP_INPUTS]):
-        i = SI[e, 0]
-        j = SI[e, 1]
-        u = U[k, j]
-        d = U2[k, j]
-        for q in range(w):
-            an[i, q] = (an[i, q] + SV[v, q] * u) + SV[v + 1, q] * d
-        e += 1
-        v += 2
-    for _ in range(SN[SP_STATE]):
-        i = SI[e, 0]
-        j = SI[e, 1]
-        for q in range(w):
-            an[i, q] = (an[i, q] - SV[v, q] * xt[j, q]) - SV[v + 1, q] * vt[j, q]
-        e += 1
-        v += 2
-    for i in range(n):
-        for q in range(w):
-            an[i, q] = an[i, q] * onep
-    for _ in range(SN[SP_MASS]):
-        i = SI[e, 0]
-        j = SI[e, 1]
-        for q in range(w):
-            an[i, q] = an[i, q] - SV[v, q] * (alpha * r[j, q])
-        e += 1
-        v += 1
-    nf = SN[SP_FACTOR]
-    for t in range(nf):
-        i = SI[e + t, 0]
-        j = SI[e + t, 1]
-        for q in range(w):
-            an[i, q] = an[i, q] - SV[v + t, q] * an[j, q]
-    for i in range(n):
-        for q in range(w):
-            an[i, q] = an[i, q] * SV[v + nf + i, q]
-    for t in range(nf - 1, -1, -1):
-        i = SI[e + t, 0]
-        j = SI[e + t, 1]
-        for q in range(w):
-            an[j, q] = an[j, q] - SV[v + t, q] * an[i, q]
+def _sparse_solver(width: int):
+    """The sparse solve for ``width`` configurations side by side (``width`` a constant of
+    the compiled loops): the record of :class:`SparseStepMaps` (``SI`` its index, ``SN``
+    its counts, ``SV`` (n_values, width) its values, each configuration in its lane); state
+    arrays (n, width), base inputs U, U2 (N, p) shared by the lanes. Right-hand side
+    (inputs, then the state, times 1 + alpha, then the HHT mass terms), forward
+    substitution, diagonal, back substitution; each an update of ``width`` independent
+    lanes (a loop the compiler unrolls and vectorises). No branch (module docstring). Every
+    lane does the same operations in the same order whatever the width, so a configuration's
+    numbers do not depend on the block it rides in (tested)."""
+
+    @njit_inline
+    def solve(SI, SN, SV, c, U, U2, k, xt, vt, r, an):  # pragma: no cover - compiled
+        n = an.shape[0]
+        w = width  # a compile-time constant: the lane loops unroll (5x faster)
+        onep = c[STEP_ONEP]
+        alpha = c[STEP_ALPHA]
+        for i in range(n):
+            for q in range(w):
+                an[i, q] = 0.0
+        e = 0
+        v = 0
+        for _ in range(SN[SP_INPUTS]):
+            i = SI[e, 0]
+            j = SI[e, 1]
+            u = U[k, j]
+            d = U2[k, j]
+            for q in range(w):
+                an[i, q] = (an[i, q] + SV[v, q] * u) + SV[v + 1, q] * d
+            e += 1
+            v += 2
+        for _ in range(SN[SP_STATE]):
+            i = SI[e, 0]
+            j = SI[e, 1]
+            for q in range(w):
+                an[i, q] = (an[i, q] - SV[v, q] * xt[j, q]) - SV[v + 1, q] * vt[j, q]
+            e += 1
+            v += 2
+        for i in range(n):
+            for q in range(w):
+                an[i, q] = an[i, q] * onep
+        for _ in range(SN[SP_MASS]):
+            i = SI[e, 0]
+            j = SI[e, 1]
+            for q in range(w):
+                an[i, q] = an[i, q] - SV[v, q] * (alpha * r[j, q])
+            e += 1
+            v += 1
+        nf = SN[SP_FACTOR]
+        for t in range(nf):
+            i = SI[e + t, 0]
+            j = SI[e + t, 1]
+            for q in range(w):
+                an[i, q] = an[i, q] - SV[v + t, q] * an[j, q]
+        for i in range(n):
+            for q in range(w):
+                an[i, q] = an[i, q] * SV[v + nf + i, q]
+        for t in range(nf - 1, -1, -1):
+            i = SI[e + t, 0]
+            j = SI[e + t, 1]
+            for q in range(w):
+                an[j, q] = an[j, q] - SV[v + t, q] * an[i, q]
+
+    return solve
+
+
+#: The sparse solve of :data:`SPARSE_LANES` configurations (the batch's wide blocks) and of
+#: :data:`SPARSE_LANES_SMALL` (batches of fewer than two wide blocks: less padding).
+solve_sparse = _sparse_solver(SPARSE_LANES)
+solve_sparse_small = _sparse_solver(SPARSE_LANES_SMALL)
