@@ -232,13 +232,16 @@ def test_weighted_bodies_subset(varied, lane_road):
         np.testing.assert_array_equal(getattr(part, key), getattr(full, key))
     # the bodies layout too, and its arrays are the caller's (writable: they were a
     # read-only broadcast view there once, and bodies= then failed on it)
-    part_b = batch_time.batch_ride_metrics(
-        stack, lane_road, x0="static", check=False, bodies=["head", "seat"], layout="bodies"
-    )
+    # (bit for bit the dense lanes'; the default here is the sparse layout, equal to
+    # round-off: test_sparse_layout_equals_dense_lanes)
+    kw = dict(x0="static", check=False, bodies=["head", "seat"])
+    part_b = batch_time.batch_ride_metrics(stack, lane_road, layout="bodies", **kw)
+    part_l = batch_time.batch_ride_metrics(stack, lane_road, layout="lanes", **kw)
     for key in batch_time.METRICS:
         got = getattr(part_b, key)
         assert got.flags.writeable, key
-        np.testing.assert_array_equal(got, getattr(part, key), err_msg=key)
+        np.testing.assert_array_equal(got, getattr(part_l, key), err_msg=key)
+        np.testing.assert_allclose(got, getattr(part, key), rtol=5e-12, err_msg=key)
     with pytest.raises(ParameterError, match="nose"):
         batch_time.batch_ride_metrics(stack, lane_road, check=False, bodies=["nose"])
     with pytest.raises(ParameterError, match="layout"):

@@ -42,7 +42,14 @@ LOOPS = {
     ("fused.py", "_fused_core"): {"predict", "solve", "correct", "finish", "contact_step"},
     ("contact.py", "_contact_loop"): {"predict", "solve", "correct", "finish", "contact_step"},
     ("batch_time.py", "_batch_chunk"): {"_fused_core"},
-    ("batch_time.py", "_lanes_core"): {"predict", "solve_lanes", "correct", "finish"},
+    ("batch_time.py", "_lanes_core"): {
+        "predict",
+        "solve_lanes",
+        "correct",
+        "finish",
+        "solve_sparse",
+        "correct_predict",
+    },
 }
 #: The predictor's coefficients, by name: nothing outside step.py may read them.
 PREDICTOR_NAMES = {"STEP_DT", "STEP_CX", "STEP_CV"}

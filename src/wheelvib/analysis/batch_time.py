@@ -94,6 +94,7 @@ from wheelvib.analysis.step import (
     SPARSE_LANES_SMALL,
     STEP_ALPHA,
     correct,
+    correct_predict,
     finish,
     padded_length,
     predict,
@@ -237,17 +238,24 @@ def _lanes_core(
             w_peak[t] = acc[W_PEAK, wb[w], q]
             w_win[t] = acc[W_WIN, wb[w], q]
             w_max[t] = acc[W_WINMAX, wb[w], q]
+    # the sparse blocks predict once here, then in the corrector's pass (correct_predict:
+    # one pass over the lanes for three, 16 % of the bare step; not bit for bit the three
+    # passes, whose order of contraction LLVM may choose otherwise, so the dense lanes
+    # keep the passes of the single-configuration kernel, bit for bit its numbers)
+    predict(c, xf, vf, af, xtf, vtf, anf)
     for k in range(U.shape[0]):
         if k > 0 or start == 0:
-            predict(c, xf, vf, af, xtf, vtf, anf)
             if sparse and width == SPARSE_LANES:
                 solve_sparse(SI, SN, SV, c, U, U2, k, xt, vt, r, an)
+                correct_predict(c, xf, vf, af, rf, xtf, vtf, anf)
             elif sparse:
                 solve_sparse_small(SI, SN, SV, c, U, U2, k, xt, vt, r, an)
+                correct_predict(c, xf, vf, af, rf, xtf, vtf, anf)
             else:
+                predict(c, xf, vf, af, xtf, vtf, anf)
                 solve_lanes(PuTf, PsTf, PrT, c, U, U2, k, xt, vt, r, an)
-            correct(c, xf, vf, xtf, vtf, anf)
-            finish(c, af, rf, anf)
+                correct(c, xf, vf, xtf, vtf, anf)
+                finish(c, af, rf, anf)
         if k >= stat_from:
             # np.maximum, not max: the builtin's branch lets LLVM drop the store of the
             # unchanged peak, and the vectorised loop then stores with vmaskmovpd
@@ -304,6 +312,7 @@ def _lanes_core(
             flush_tiny(rf)
             flush_tiny(z1f)
             flush_tiny(z2f)
+            predict(c, xf, vf, af, xtf, vtf, anf)  # from the flushed state (sparse blocks)
         if ist[I_BLOCK] == FLUSH_SAMPLES:
             for i in range(n):
                 for q in range(width):

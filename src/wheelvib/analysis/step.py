@@ -145,6 +145,7 @@ __all__ = [
     "STEP_ONEP",
     "SparseStepMaps",
     "correct",
+    "correct_predict",
     "finish",
     "factor_solve",
     "predict",
@@ -434,6 +435,33 @@ def finish(c, a, r, an):  # pragma: no cover - compiled
     for i in range(a.shape[0]):
         r[i] = r[i] * rfac + an[i] / onep
         a[i] = an[i]
+
+
+@njit_inline
+def correct_predict(c, x, v, a, r, xt, vt, an):  # pragma: no cover - compiled
+    """:func:`correct`, :func:`finish` and the next step's :func:`predict` in one pass
+    over the lanes: the same expressions, one read of x~, v~, a_{n+1} and r_n per lane
+    instead of three passes over the arrays (equal to the three passes to round-off: LLVM
+    may contract the multiply-adds of values held in registers otherwise).
+    The caller predicts once before its first step, and again after anything that
+    changes x, v or a between steps (the denormal flush)."""
+    dt = c[STEP_DT]
+    cx = c[STEP_CX]
+    cv = c[STEP_CV]
+    bx = c[STEP_BX]
+    gv = c[STEP_GV]
+    onep = c[STEP_ONEP]
+    rfac = c[STEP_ALPHA] / onep
+    for i in range(x.shape[0]):
+        ai = an[i]
+        xi = xt[i] + bx * ai  # correct
+        vi = vt[i] + gv * ai
+        x[i] = xi
+        v[i] = vi
+        r[i] = r[i] * rfac + ai / onep  # finish
+        a[i] = ai
+        xt[i] = xi + dt * vi + cx * ai  # predict (the next step's)
+        vt[i] = vi + cv * ai
 
 
 # ----------------------------------------------------------------------------- lanes
