@@ -359,3 +359,24 @@ def test_auto_layout_choice_and_sparse_refusal(paper_model, varied, wide, lane_r
     assert auto.layout == "lanes"
     with pytest.raises(ParameterError, match="layout='sparse'.*symmetric positive definite"):
         batch_time.batch_ride_metrics(bent, lane_road, x0="static", check=False, layout="sparse")
+
+
+@pytest.mark.parametrize("layout", ["sparse", "lanes", "bodies"])
+def test_unweighted_bodies_subset(wide, lane_road, layout):
+    """``unweighted_bodies=`` gathers the unweighted peaks and r.m.s. of the named bodies
+    only: theirs equal the full run's exactly, the others' are NaN; the weighted metrics
+    are untouched; unknown names are refused by name."""
+    kw = dict(x0="static", check=False, layout=layout)
+    full = batch_time.batch_ride_metrics(wide, lane_road, **kw)
+    part = batch_time.batch_ride_metrics(wide, lane_road, unweighted_bodies=["pelvis"], **kw)
+    none = batch_time.batch_ride_metrics(wide, lane_road, unweighted_bodies=[], **kw)
+    k = full.body_names.index("pelvis")
+    for key in batch_time.METRICS[5:]:
+        got = getattr(part, key)
+        np.testing.assert_array_equal(got[:, k], getattr(full, key)[:, k], err_msg=key)
+        assert np.isnan(np.delete(got, k, axis=1)).all(), key
+        assert np.isnan(getattr(none, key)).all(), key
+    for key in ISO:
+        np.testing.assert_array_equal(getattr(none, key), getattr(full, key), err_msg=key)
+    with pytest.raises(ParameterError, match="unweighted_bodies.*nose|nose.*unweighted_bodies"):
+        batch_time.batch_ride_metrics(wide, lane_road, unweighted_bodies=["nose"], **kw)

@@ -166,6 +166,7 @@ def _lanes_core(
     r,
     sos,
     wb,
+    sb,
     zf,
     ring,
     acc,
@@ -261,13 +262,16 @@ def _lanes_core(
             # unchanged peak, and the vectorised loop then stores with vmaskmovpd
             # (microcoded on this AMD Zen 3: 20 % of the kernel with 13 bodies weighted);
             # np.maximum is a select, stored unconditionally. Same value (an operand).
-            for t in range(nl):
-                xi = xf[t]
-                yi = out[t]
-                x_peak[t] = np.maximum(x_peak[t], abs(xi))
-                x_blk2[t] += xi * xi
-                a_peak[t] = np.maximum(a_peak[t], abs(yi))
-                a_blk2[t] += yi * yi
+            for h in range(sb.shape[0]):  # the bodies with unweighted statistics
+                o = sb[h] * width
+                for q in range(width):
+                    t = o + q
+                    xi = xf[t]
+                    yi = out[t]
+                    x_peak[t] = np.maximum(x_peak[t], abs(xi))
+                    x_blk2[t] += xi * xi
+                    a_peak[t] = np.maximum(a_peak[t], abs(yi))
+                    a_blk2[t] += yi * yi
             ist[I_STAT] += 1
         if nsec > 0:
             for w in range(nw):
@@ -371,6 +375,7 @@ def _lanes_chunk(
     R,
     sos,
     wb,
+    sb,
     ZF,
     RING,
     ACC,
@@ -382,7 +387,7 @@ def _lanes_chunk(
     for blk in prange(PuT.shape[0]):
         _lanes_core(
             PuT[blk], PsT[blk], PrT[blk], SI, SN, SV[blk], c, U, U2, start, X[blk], V[blk],
-            A[blk], R[blk], sos, wb, ZF[blk], RING[blk], ACC[blk], IST[blk], stat_from,
+            A[blk], R[blk], sos, wb, sb, ZF[blk], RING[blk], ACC[blk], IST[blk], stat_from,
         )  # fmt: skip
 
 
@@ -632,9 +637,10 @@ class BatchRideMetrics:
 # ----------------------------------------------------------------------------- runs
 class _BodyRun:
     """The batch in the body-lane layout: each configuration by the single-run fused
-    kernel (``_batch_chunk``); ``wb`` is ignored (every body is weighted)."""
+    kernel (``_batch_chunk``); ``wb`` and ``sb`` are ignored (every body is weighted and
+    has its statistics; the caller blanks what was not asked for)."""
 
-    def __init__(self, mats, dt, scheme, u0, x0, v0, sos, window, weighted, wb):
+    def __init__(self, mats, dt, scheme, u0, x0, v0, sos, window, weighted, wb, sb=None):
         n_config = mats["mass"].shape[0]
         self.PuT, self.PsT, self.PrT, self.coef, npad = _step_maps(mats, dt, scheme)
         self.xs = _initial_states(mats, u0, x0, v0, npad)
@@ -687,7 +693,9 @@ class _LaneRun:
     the dense maps (``layout="lanes"``) the width is LANES; the sparse layout
     (:class:`_SparseRun`) sets its own."""
 
-    def __init__(self, mats, dt, scheme, u0, x0, v0, sos, window, weighted, wb, sparse=None):
+    def __init__(
+        self, mats, dt, scheme, u0, x0, v0, sos, window, weighted, wb, sb=None, sparse=None
+    ):
         n_config, n, _ = mats["mass"].shape
         self.n_config = n_config
         if sparse is None:
@@ -716,6 +724,7 @@ class _LaneRun:
         xs = _initial_states(mats, u0, x0, v0, npad)
         self.xs = tuple(lanes(z[..., :n]) for z in xs)
         self.wb = wb if weighted else np.zeros(0, np.int64)
+        self.sb = np.arange(n, dtype=np.int64) if sb is None else sb
         nw = self.wb.size
         self.zf = np.zeros((nb, sos.shape[0], 2, nw, width))
         self.ring = np.zeros((nb, window if weighted else 1, nw, width))
@@ -726,7 +735,7 @@ class _LaneRun:
     def advance(self, Y, Yd, start, sos, stat_from):
         _lanes_compiled(
             self.PuT, self.PsT, self.PrT, self.SI, self.SN, self.SV, self.coef, Y, Yd, start,
-            *self.xs, sos, self.wb, self.zf, self.ring, self.acc, self.ist, stat_from,
+            *self.xs, sos, self.wb, self.sb, self.zf, self.ring, self.acc, self.ist, stat_from,
         )  # fmt: skip
 
     def finite(self) -> np.ndarray:
@@ -747,6 +756,21 @@ class _LaneRun:
         """Every configuration's accumulators, (N_ACC, n, B) (a copy; padding dropped)."""
         acc = np.moveaxis(self.acc, 0, -2)  # (N_ACC, n, nb, width)
         return acc.reshape(acc.shape[:2] + (-1,))[:, :, : self.n_config]
+
+
+def _body_indices(names: Sequence[str] | None, body_names, field: str) -> np.ndarray:
+    """Sorted indices of ``names`` among ``body_names`` (every body for None); an unknown
+    name is refused with the field that gave it."""
+    if names is None:
+        return np.arange(len(body_names), dtype=np.int64)
+    if isinstance(names, str):
+        names = [names]
+    unknown = [b for b in names if b not in body_names]
+    if unknown:
+        raise ParameterError(
+            f"unknown bodies {unknown} in {field}=; the model's bodies are {list(body_names)}"
+        )
+    return np.array(sorted({body_names.index(b) for b in names}), dtype=np.int64)
 
 
 #: The layouts of :func:`batch_ride_metrics`.
@@ -793,6 +817,7 @@ def batch_ride_metrics(
     progress=None,
     bodies: Sequence[str] | None = None,
     layout: str = "auto",
+    unweighted_bodies: Sequence[str] | None = None,
 ) -> BatchRideMetrics:
     """ISO 2631-1 metrics of B configurations ridden over the same road, in one kernel call.
 
@@ -832,6 +857,11 @@ def batch_ride_metrics(
         Bodies whose weighted metrics (a_w, VDV, MTVV, crest factor, peak |a_w|) are
         computed; the others' are NaN (their weighting filter does not run). Default: every
         body. The unweighted peaks and r.m.s. cover every body in any case.
+    unweighted_bodies : sequence of str, optional
+        Bodies whose unweighted peaks and r.m.s. of displacement and acceleration are
+        computed; the others' are NaN (their statistics are not gathered: about 15 % of a
+        sparse block's step). Default: every body. A sweep passes the bodies of its
+        ``<body>_rms_acceleration`` outputs.
     layout : {"auto", "sparse", "lanes", "bodies"}
         ``"sparse"``: :data:`~wheelvib.analysis.step.SPARSE_LANES` (64) configurations
         side by side in the vector lanes, the step's solve by the sparse LDL^T factor of M_eff
@@ -868,15 +898,8 @@ def batch_ride_metrics(
         raise ParameterError(f"start_s must be finite, got {start_s!r}")
     if layout not in LAYOUTS:
         raise ParameterError(f"layout must be one of {', '.join(LAYOUTS)}, got {layout!r}")
-    if bodies is None:
-        wb = np.arange(n, dtype=np.int64)
-    else:
-        unknown = [b for b in bodies if b not in body_names]
-        if unknown:
-            raise ParameterError(
-                f"unknown bodies {unknown} in bodies=; the model's bodies are {list(body_names)}"
-            )
-        wb = np.array(sorted({body_names.index(b) for b in bodies}), dtype=np.int64)
+    wb = _body_indices(bodies, body_names, "bodies")
+    sb = _body_indices(unweighted_bodies, body_names, "unweighted_bodies")
     total = int(getattr(chunks, "n_samples", 0) or 0)
     names_holder = SystemMatrices(
         mats["mass"][0],
@@ -907,7 +930,7 @@ def batch_ride_metrics(
             ran, sparse = _choose_layout(layout, mats, dt, scheme)
             make = _BodyRun if ran == "bodies" else _LaneRun
             args = (mats, dt, scheme, u0, x0, v0, sos, window, weighting is not None, wb)
-            run = make(*args, sparse=sparse) if sparse is not None else make(*args)
+            run = make(*args, sb=sb, sparse=sparse) if sparse is not None else make(*args, sb=sb)
             start = 1
         else:
             start = 0
@@ -949,6 +972,10 @@ def batch_ride_metrics(
     if weighting is not None and wb.size < n:
         skipped = np.setdiff1d(np.arange(n), wb)
         for k in METRICS[:5]:
+            values[k][:, skipped] = math.nan
+    if sb.size < n:
+        skipped = np.setdiff1d(np.arange(n), sb)
+        for k in METRICS[5:]:
             values[k][:, skipped] = math.nan
     nan = np.full((n_config, n), math.nan)
     return BatchRideMetrics(

@@ -427,13 +427,16 @@ def _batch_time_outputs(
         else:
             rest.append(j)
     # only the bodies of the weighted outputs are weighted in the kernel
+    # (and only the bodies of the unweighted ones gather their statistics)
     weighted = sorted({b for _, b, sfx in wanted if sfx != "rms_acceleration"})
+    plain = sorted({b for _, b, sfx in wanted if sfx == "rms_acceleration"})
     batch = batch_ride_metrics(
         list(models) if systems is None else list(systems),
         chunks,
         weighting=ctx.weighting,
         x0="static",
         bodies=weighted,
+        unweighted_bodies=plain,
     )
     res = np.empty((batch.a_w_m_s2.shape[0], len(outputs)))
     for j, body, suffix in wanted:
