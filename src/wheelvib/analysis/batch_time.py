@@ -262,16 +262,25 @@ def _lanes_core(
             # unchanged peak, and the vectorised loop then stores with vmaskmovpd
             # (microcoded on this AMD Zen 3: 20 % of the kernel with 13 bodies weighted);
             # np.maximum is a select, stored unconditionally. Same value (an operand).
-            for h in range(sb.shape[0]):  # the bodies with unweighted statistics
-                o = sb[h] * width
-                for q in range(width):
-                    t = o + q
+            if sb.shape[0] == n:  # every body: one flat loop (the lanes of a body are few)
+                for t in range(nl):
                     xi = xf[t]
                     yi = out[t]
                     x_peak[t] = np.maximum(x_peak[t], abs(xi))
                     x_blk2[t] += xi * xi
                     a_peak[t] = np.maximum(a_peak[t], abs(yi))
                     a_blk2[t] += yi * yi
+            else:  # the bodies with unweighted statistics (unweighted_bodies)
+                for h in range(sb.shape[0]):
+                    o = sb[h] * width
+                    for q in range(width):
+                        t = o + q
+                        xi = xf[t]
+                        yi = out[t]
+                        x_peak[t] = np.maximum(x_peak[t], abs(xi))
+                        x_blk2[t] += xi * xi
+                        a_peak[t] = np.maximum(a_peak[t], abs(yi))
+                        a_blk2[t] += yi * yi
             ist[I_STAT] += 1
         if nsec > 0:
             for w in range(nw):
