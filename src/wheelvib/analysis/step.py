@@ -755,7 +755,7 @@ def sparse_step_maps(
     counts[SP_FACTOR] = len(index) - counts[:3].sum()
     dinv = np.empty((nb, n))
     dinv[:, perm] = 1.0 / D
-    values = np.concatenate([np.stack(cols, axis=1), dinv], axis=1)
+    values = np.concatenate([np.stack(cols, axis=1) if cols else np.zeros((nb, 0)), dinv], axis=1)
     maps = SparseStepMaps(np.array(index, dtype=np.int64).reshape(-1, 2), counts, values,
                           tuple(int(q) for q in order))  # fmt: skip
     rhs = np.random.default_rng(0).normal(size=(nb, n))
