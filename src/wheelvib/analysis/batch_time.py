@@ -107,7 +107,7 @@ from wheelvib.analysis.step import (
 from wheelvib.analysis.timestep import check_time_step
 from wheelvib.errors import InputDataError, ParameterError, TimeStepError
 from wheelvib.excitation.base import WheelInputs
-from wheelvib.jit import njit_contract, njit_parallel, prange, warn_fallback
+from wheelvib.jit import njit_contract, njit_inline, njit_parallel, prange, warn_fallback
 from wheelvib.model.assembly import SystemMatrices
 from wheelvib.model.topology import Model
 
@@ -149,30 +149,20 @@ def _batch_chunk(
 _batch_compiled = njit_parallel(_batch_chunk)
 
 
+@njit_inline
+def _stat1(x_peak, x_blk2, a_peak, a_blk2, t, xi, yi):  # pragma: no cover - compiled
+    """Unweighted peak and block sum of squares of displacement ``xi`` and acceleration
+    ``yi`` at lane t (no branch: np.maximum, see the kernel)."""
+    x_peak[t] = np.maximum(x_peak[t], abs(xi))
+    x_blk2[t] += xi * xi
+    a_peak[t] = np.maximum(a_peak[t], abs(yi))
+    a_blk2[t] += yi * yi
+
+
 def _lanes_core(
-    PuT,
-    PsT,
-    PrT,
-    SI,
-    SN,
-    SV,
-    c,
-    U,
-    U2,
-    start,
-    x,
-    v,
-    a,
-    r,
-    sos,
-    wb,
-    sb,
-    zf,
-    ring,
-    acc,
-    ist,
+    PuT, PsT, PrT, SI, SN, SV, c, U, U2, start, x, v, a, r, sos, wb, sb, zf, ring, acc, ist,
     stat_from,
-):  # pragma: no cover - compiled
+):  # pragma: no cover - compiled  # fmt: skip
     """:func:`wheelvib.analysis.fused._fused_core` (linear) for a block of configurations
     side by side: every array's last axis is the configuration (lane), LANES of them with
     the dense maps, SPARSE_LANES with the sparse record (``SI``, ``SN``, ``SV`` (n_values,
@@ -264,23 +254,12 @@ def _lanes_core(
             # np.maximum is a select, stored unconditionally. Same value (an operand).
             if sb.shape[0] == n:  # every body: one flat loop (the lanes of a body are few)
                 for t in range(nl):
-                    xi = xf[t]
-                    yi = out[t]
-                    x_peak[t] = np.maximum(x_peak[t], abs(xi))
-                    x_blk2[t] += xi * xi
-                    a_peak[t] = np.maximum(a_peak[t], abs(yi))
-                    a_blk2[t] += yi * yi
+                    _stat1(x_peak, x_blk2, a_peak, a_blk2, t, xf[t], out[t])
             else:  # the bodies with unweighted statistics (unweighted_bodies)
                 for h in range(sb.shape[0]):
                     o = sb[h] * width
                     for q in range(width):
-                        t = o + q
-                        xi = xf[t]
-                        yi = out[t]
-                        x_peak[t] = np.maximum(x_peak[t], abs(xi))
-                        x_blk2[t] += xi * xi
-                        a_peak[t] = np.maximum(a_peak[t], abs(yi))
-                        a_blk2[t] += yi * yi
+                        _stat1(x_peak, x_blk2, a_peak, a_blk2, o + q, xf[o + q], out[o + q])
             ist[I_STAT] += 1
         if nsec > 0:
             for w in range(nw):
@@ -368,29 +347,9 @@ _lanes_core = njit_contract(_lanes_core)
 
 
 def _lanes_chunk(
-    PuT,
-    PsT,
-    PrT,
-    SI,
-    SN,
-    SV,
-    c,
-    U,
-    U2,
-    start,
-    X,
-    V,
-    A,
-    R,
-    sos,
-    wb,
-    sb,
-    ZF,
-    RING,
-    ACC,
-    IST,
+    PuT, PsT, PrT, SI, SN, SV, c, U, U2, start, X, V, A, R, sos, wb, sb, ZF, RING, ACC, IST,
     stat_from,
-):  # pragma: no cover - compiled
+):  # pragma: no cover - compiled  # fmt: skip
     """One chunk for every block of LANES configurations (leading axis), each by
     :func:`_lanes_core`; the blocks run in parallel."""
     for blk in prange(PuT.shape[0]):
