@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from wheelvib.analysis import batch, batch_time, fused, streaming
+from wheelvib.analysis import step as step_mod
 from wheelvib.analysis.transient import simulate
 from wheelvib.comfort import verdict
 from wheelvib.errors import InputDataError, ParameterError, TimeStepError
@@ -332,19 +333,21 @@ def test_sparse_layout_weights_only_asked_bodies(wide, lane_road):
 
 
 def test_auto_layout_choice_and_sparse_refusal(paper_model, varied, wide, lane_road):
-    stack, _ = varied  # 10 configurations: one block of 16 lanes
+    stack, _ = varied  # 10 configurations: the default is the dense lanes (< 48)
     kw = dict(x0="static", check=False)
-    res = batch_time.batch_ride_metrics(stack, lane_road, **kw)
-    assert res.layout == "sparse"
+    assert batch_time.batch_ride_metrics(stack, lane_road, **kw).layout == "lanes"
+    assert batch_time.batch_ride_metrics(wide, lane_road, **kw).layout == "sparse"  # 70
+    res = batch_time.batch_ride_metrics(stack, lane_road, layout="auto", **kw)
+    assert res.layout == "sparse"  # one block of 16 lanes
     dense = batch_time.batch_ride_metrics(stack, lane_road, layout="lanes", **kw)
     np.testing.assert_allclose(res.a_w_m_s2, dense.a_w_m_s2, rtol=5e-12)
     # a configuration's numbers do not depend on its neighbours nor on the block width:
-    # the first 10 of 70 (blocks of 16) and of 140 (blocks of 64) equal the 10 alone,
+    # the first 10 of 30 (blocks of 16) and of 150 (blocks of 64) equal the 10 alone,
     # bit for bit (what makes a sweep's local, grouped and Dask paths equal)
     first = [stack.system(i) for i in range(10)]
     many = first + [wide.system(i) for i in range(wide.n_config)] * 2  # 150: blocks of 64
     for systems in (first + [wide.system(i) for i in range(20)], many):
-        got = batch_time.batch_ride_metrics(systems, lane_road, **kw)
+        got = batch_time.batch_ride_metrics(systems, lane_road, layout="auto", **kw)
         assert got.layout == "sparse"
         for key in batch_time.METRICS:
             np.testing.assert_array_equal(getattr(got, key)[:10], getattr(res, key), key)
@@ -380,3 +383,37 @@ def test_unweighted_bodies_subset(wide, lane_road, layout):
         np.testing.assert_array_equal(getattr(none, key), getattr(full, key), err_msg=key)
     with pytest.raises(ParameterError, match="unweighted_bodies.*nose|nose.*unweighted_bodies"):
         batch_time.batch_ride_metrics(wide, lane_road, unweighted_bodies=["nose"], **kw)
+
+
+def test_structure_keeps_the_order_when_a_link_is_zero_in_every_row(paper_model, lane_road):
+    """A link with zero stiffness and damping in every configuration of one call (a sweep's
+    grid from 0) changes the union pattern of M_eff, hence the elimination order, hence
+    the last bits of every number (found by the review: chunks 2e-15 apart). With the
+    model's structural pattern (``structure=``) the order is the model's: a configuration
+    gives the same bits alone and with others."""
+    from wheelvib.model.assembly import structural_pattern
+
+    def cfg(k, c):
+        return assemble(
+            paper_model.with_parameters({"k2.stiffness_n_per_m": k, "k2.damping_n_s_per_m": c})
+        )
+
+    rows = [cfg(0.0, 0.0), cfg(3e4, 500.0)]
+    pattern = structural_pattern(paper_model)
+    kw = dict(x0="static", check=False, layout="auto", structure=pattern)
+    alone = batch_time.batch_ride_metrics(rows[:1], lane_road, **kw)
+    both = batch_time.batch_ride_metrics(rows, lane_road, **kw)
+    for key in batch_time.METRICS:
+        np.testing.assert_array_equal(getattr(both, key)[:1], getattr(alone, key), key)
+    # without it the zero link's entries leave the pattern (the order may differ)
+    maps = step_mod.sparse_step_maps(
+        *(np.stack([getattr(rows[0], a)]) for a in ("mass", "damping", "stiffness",
+          "input_stiffness", "input_damping")), 0.25, 0.5, 0.0, 1e-3)  # fmt: skip
+    with_pattern = step_mod.sparse_step_maps(
+        *(np.stack([getattr(rows[0], a)]) for a in ("mass", "damping", "stiffness",
+          "input_stiffness", "input_damping")), 0.25, 0.5, 0.0, 1e-3, pattern=pattern)  # fmt: skip
+    full = step_mod.sparse_step_maps(
+        *(np.stack([getattr(rows[1], a)]) for a in ("mass", "damping", "stiffness",
+          "input_stiffness", "input_damping")), 0.25, 0.5, 0.0, 1e-3)  # fmt: skip
+    assert with_pattern.order == full.order
+    assert maps.counts[step_mod.SP_STATE] < full.counts[step_mod.SP_STATE]

@@ -71,3 +71,29 @@ def test_cli_time_routes(tmp_path, capsys):
     assert (out / "results.csv").read_text().splitlines()[0].endswith("seat_a_w")
     assert main(["compare", "--road", ROAD, "--contact", "unilateral"]) == 2
     assert "--route time" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("layout", ["auto", "lanes"])
+def test_batched_rows_do_not_depend_on_the_rows_stepped_with_them(paper_model, layout):
+    """A sweep's table is the same whether its rows are stepped 256 to a call (in this
+    process), 16 to a chunk (workers, Dask) or one by one: the sweep fixes the batch layout
+    once (``batch_layout``) and the sparse factor's elimination order comes from the
+    model's structure, so a grid from 0 (a link with k = c = 0 in some rows only, or in
+    every row of a chunk) gives every row the same bits in any grouping (the review's
+    case: chunks 2e-15 apart)."""
+    from dataclasses import replace
+
+    from wheelvib.design.sweep import SPARSE_SWEEP_ROWS, batch_layout
+
+    assert batch_layout(SPARSE_SWEEP_ROWS) in ("auto", "lanes")  # lanes without numba
+    assert batch_layout(SPARSE_SWEEP_ROWS - 1) == "lanes"
+    ctx = replace(OutputContext(ride=TimeRideSpec(ROAD, 1.0, 1.0)), batch_layout=layout)
+    names = ["k2.stiffness_n_per_m", "k2.damping_n_s_per_m"]
+    rows = np.array([[0.0, 0.0], [0.0, 500.0], [3e4, 0.0], [3e4, 500.0]])
+    toml = model_to_toml(paper_model)
+    together = evaluate_chunk(toml, names, rows, OUTPUTS, ctx)
+    for i in range(rows.shape[0]):
+        alone = evaluate_chunk(toml, names, rows[i : i + 1], OUTPUTS, ctx)
+        np.testing.assert_array_equal(alone[0], together[i])
+    both_zero = evaluate_chunk(toml, names, rows[:1].repeat(2, axis=0), OUTPUTS, ctx)
+    np.testing.assert_array_equal(both_zero[0], together[0])

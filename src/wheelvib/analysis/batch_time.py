@@ -8,7 +8,8 @@ inputs: any M, C, K, K0, C0) and the road as an iterable of
 steps every configuration through each chunk with the fused kernel of
 :mod:`wheelvib.analysis.fused` (Newmark/HHT step, ISO 2631-1 weighting, a_w, VDV, MTVV,
 peaks), in parallel over configurations (numba ``prange``; the configurations are
-independent, so each is bit for bit the single-configuration fused run).
+independent: with the dense layouts each is bit for bit the single-configuration fused run,
+with the sparse one equal to it to round-off; "Layouts" below).
 
 Memory is constant in the ride length: per configuration the step maps (about
 n (3 n + 2 m) values), the state, the filter state and the running-r.m.s. ring buffer of
@@ -16,17 +17,17 @@ m = round(tau fs) squared values per weighted body (B x m x n doubles: 104 MB fo
 configurations of the 13-DOF model at 1 kHz, 16 MB when two bodies are weighted), plus one
 chunk of wheel inputs shared by all. No (B, N, n) array exists.
 
-Layouts. The default (``layout="auto"``) is ``"sparse"``: 64 configurations side by side (16
-in batches of fewer than 128), the step's solve by the sparse LDL^T factor of M_eff shared
-in pattern by all of them (:func:`wheelvib.analysis.step.solve_sparse`: about 190 multiply-
-adds a step for the 13-DOF model against the dense maps' 442, each one update of the block's
-lanes), the rest of the kernel that of the dense lanes below (the same :func:`_lanes_core`).
-A configuration's numbers do not depend on the others in the batch nor on the block width
-(tested bit for bit; strictly: on the batch's union pattern of M_eff, whose elimination
-order it sets, which is the model's for every batch of one model unless a link's stiffness
-and damping are both exactly zero in every configuration), and equal the dense layouts' to
-round-off (tested to 5e-12), not bit for bit. Where the factor does not apply (M_eff not
-symmetric positive definite) ``"auto"`` is ``"lanes"``. The dense kernel
+Layouts. From SPARSE_MIN_CONFIGS (48) configurations the default (``layout=None``) is
+``"auto"``, i.e. ``"sparse"`` where it applies: 64 configurations side by side (16 when
+asked for fewer), the step's solve by the sparse LDL^T factor of M_eff shared in pattern by
+all of them (:func:`wheelvib.analysis.step.solve_sparse`: about 190 multiply-adds a step for
+the 13-DOF model against the dense maps' 442, each one update of the block's lanes), the
+rest of the kernel that of the dense lanes below (the same :func:`_lanes_core`). A
+configuration's sparse numbers do not depend on the others in the call nor on the block
+width, given the elimination order (``structure=``; tested bit for bit), and equal the dense
+layouts' to round-off (tested to 5e-12), not bit for bit. Where the factor does not apply
+(M_eff not symmetric positive definite in some configuration) ``"auto"`` is ``"lanes"``.
+The dense kernel
 (:func:`_lanes_core`, ``layout="lanes"``) steps LANES = 4
 configurations side by side, the configuration the innermost, contiguous axis of every
 array: the step by the lane helpers of :mod:`wheelvib.analysis.step`, then the weighting and
@@ -163,11 +164,12 @@ def _lanes_core(
     PuT, PsT, PrT, SI, SN, SV, c, U, U2, start, x, v, a, r, sos, wb, sb, zf, ring, acc, ist,
     stat_from,
 ):  # pragma: no cover - compiled  # fmt: skip
-    """:func:`wheelvib.analysis.fused._fused_core` (linear) for a block of configurations
-    side by side: every array's last axis is the configuration (lane), LANES of them with
-    the dense maps, SPARSE_LANES with the sparse record (``SI``, ``SN``, ``SV`` (n_values,
-    SPARSE_LANES) of :class:`wheelvib.analysis.step.SparseStepMaps`; empty for the dense
-    maps, whose ``PuT``, ``PsT`` are then empty). The description below is the dense one's.
+    """:func:`wheelvib.analysis.fused._fused_core` (linear) for a block of configurations side
+    by side: every array's last axis is the configuration (lane), LANES of them with the
+    dense maps, SPARSE_LANES or SPARSE_LANES_SMALL with the sparse record (``SI``,
+    ``SN``, ``SV`` (n_values, SPARSE_LANES) of
+    :class:`wheelvib.analysis.step.SparseStepMaps`; empty for the dense maps, whose
+    ``PuT``, ``PsT`` are then empty). The description below is the dense one's.
 
     Step maps ``PuT`` (2 p, n, LANES), ``PsT`` (2 n, n, LANES), ``PrT`` (n or 0, n, LANES);
     state (n, LANES); ``wb`` the bodies whose weighted acceleration is reduced (nw of them: ``zf``
@@ -350,8 +352,8 @@ def _lanes_chunk(
     PuT, PsT, PrT, SI, SN, SV, c, U, U2, start, X, V, A, R, sos, wb, sb, ZF, RING, ACC, IST,
     stat_from,
 ):  # pragma: no cover - compiled  # fmt: skip
-    """One chunk for every block of LANES configurations (leading axis), each by
-    :func:`_lanes_core`; the blocks run in parallel."""
+    """One chunk for every block of configurations (leading axis: LANES or the sparse
+    width), each by :func:`_lanes_core`; the blocks run in parallel."""
     for blk in prange(PuT.shape[0]):
         _lanes_core(
             PuT[blk], PsT[blk], PrT[blk], SI, SN, SV[blk], c, U, U2, start, X[blk], V[blk],
@@ -643,14 +645,20 @@ def _to_lanes(arr: np.ndarray, n_blocks: int, width: int = LANES) -> np.ndarray:
     return np.ascontiguousarray(np.moveaxis(out, 1, -1))
 
 
+#: Fewest configurations for which the default layout (``layout=None``) is ``"auto"``
+#: (the sparse factor where it applies) and the sparse blocks are 64 lanes wide: below it
+#: the dense lanes are faster (measured: 16 configurations 120 against 88 ns per
+#: configuration-step of CPU, 100 in blocks of 64 69 against 82; one thread, two bodies).
+SPARSE_MIN_CONFIGS = 48
+
+
 def sparse_block_width(n_config: int) -> tuple[int, int]:
     """(blocks, lanes) of the sparse layout for ``n_config`` configurations: blocks of
-    :data:`~wheelvib.analysis.step.SPARSE_LANES` (64) from two such blocks on, else of
-    SPARSE_LANES_SMALL (16: less padding, and two blocks for two cores from 17
-    configurations); the last block padded with copies of the last configuration. The
-    width does not change a configuration's numbers (:func:`wheelvib.analysis.step.
-    _sparse_solver`)."""
-    width = SPARSE_LANES if n_config >= 2 * SPARSE_LANES else SPARSE_LANES_SMALL
+    :data:`~wheelvib.analysis.step.SPARSE_LANES` (64) from :data:`SPARSE_MIN_CONFIGS` on,
+    else of SPARSE_LANES_SMALL (16: less padding); the last block padded with copies of
+    the last configuration. The width does not change a configuration's numbers
+    (:func:`wheelvib.analysis.step._sparse_solver`)."""
+    width = SPARSE_LANES if n_config >= SPARSE_MIN_CONFIGS else SPARSE_LANES_SMALL
     return -(-n_config // width), width
 
 
@@ -658,8 +666,8 @@ class _LaneRun:
     """The batch in the configuration-lane layout (:func:`_lanes_core`): the
     configurations padded to a multiple of the block width (copies of the last one,
     dropped from the results), a block of them side by side, the blocks in parallel. With
-    the dense maps (``layout="lanes"``) the width is LANES; the sparse layout
-    (:class:`_SparseRun`) sets its own."""
+    the dense maps (``layout="lanes"``) the width is LANES; with the sparse record
+    (``sparse=``, ``layout="sparse"``) :func:`sparse_block_width`."""
 
     def __init__(
         self, mats, dt, scheme, u0, x0, v0, sos, window, weighted, wb, sb=None, sparse=None
@@ -745,11 +753,16 @@ def _body_indices(names: Sequence[str] | None, body_names, field: str) -> np.nda
 LAYOUTS = ("auto", "sparse", "lanes", "bodies")
 
 
-def _choose_layout(layout: str, mats, dt: float, scheme: NewmarkScheme):
-    """(layout that runs, sparse record or None) for the ``layout`` asked for."""
+def _choose_layout(layout: str | None, mats, dt: float, scheme: NewmarkScheme, structure):
+    """(layout that runs, sparse record or None) for the ``layout`` asked for (None: the
+    default, ``"auto"`` from :data:`SPARSE_MIN_CONFIGS` configurations with numba, else
+    ``"lanes"``)."""
+    if layout is None:
+        big = mats["mass"].shape[0] >= SPARSE_MIN_CONFIGS
+        layout = "auto" if big and NUMBA_AVAILABLE else "lanes"
     if layout in ("lanes", "bodies"):
         return layout, None
-    sparse = _sparse_maps(mats, dt, scheme)
+    sparse = _sparse_maps(mats, dt, scheme, structure)
     if sparse is not None:
         return "sparse", sparse
     if layout == "sparse":
@@ -761,12 +774,13 @@ def _choose_layout(layout: str, mats, dt: float, scheme: NewmarkScheme):
     return "lanes", None
 
 
-def _sparse_maps(mats, dt: float, scheme: NewmarkScheme):
+def _sparse_maps(mats, dt: float, scheme: NewmarkScheme, structure=None):
     """The sparse step record of the stack (:func:`wheelvib.analysis.step.sparse_step_maps`),
     or None where the factor does not apply."""
     return sparse_step_maps(
         mats["mass"], mats["damping"], mats["stiffness"], mats["input_stiffness"],
         mats["input_damping"], scheme.beta, scheme.gamma, scheme.alpha, dt,
+        pattern=structure,
     )  # fmt: skip
 
 
@@ -784,8 +798,9 @@ def batch_ride_metrics(
     f_interest_hz: float = 30.0,
     progress=None,
     bodies: Sequence[str] | None = None,
-    layout: str = "auto",
+    layout: str | None = None,
     unweighted_bodies: Sequence[str] | None = None,
+    structure: np.ndarray | None = None,
 ) -> BatchRideMetrics:
     """ISO 2631-1 metrics of B configurations ridden over the same road, in one kernel call.
 
@@ -830,18 +845,29 @@ def batch_ride_metrics(
         computed; the others' are NaN (their statistics are not gathered: about 15 % of a
         sparse block's step). Default: every body. A sweep passes the bodies of its
         ``<body>_rms_acceleration`` outputs.
-    layout : {"auto", "sparse", "lanes", "bodies"}
-        ``"sparse"``: :data:`~wheelvib.analysis.step.SPARSE_LANES` (64) configurations
-        side by side in the vector lanes, the step's solve by the sparse LDL^T factor of M_eff
-        (:func:`wheelvib.analysis.step.solve_sparse`; a ParameterError where it does not
-        apply: M_eff not symmetric positive definite); ``"lanes"``: LANES configurations
-        side by side with the dense step maps (:func:`_lanes_core`); ``"bodies"``: each
-        configuration by the single-run fused kernel (one lane per body,
-        :func:`wheelvib.analysis.fused._fused_core`). ``"lanes"`` and ``"bodies"`` give the
-        same numbers bit for bit (tested); ``"sparse"`` adds other sums and equals them to
-        round-off (tested to 5e-12; a configuration's numbers do not depend on the other
-        configurations of the batch). ``"auto"`` (default): ``"sparse"`` where it applies,
-        else ``"lanes"``. The layout that ran is the result's ``layout``.
+    layout : {None, "auto", "sparse", "lanes", "bodies"}
+        ``"sparse"``: 64 configurations side by side in the vector lanes (16 for fewer
+        than :data:`SPARSE_MIN_CONFIGS`), the step's solve by the sparse LDL^T factor of
+        M_eff (:func:`wheelvib.analysis.step.solve_sparse`; a ParameterError where it does
+        not apply: M_eff not symmetric positive definite); ``"lanes"``: LANES
+        configurations side by side with the dense step maps (:func:`_lanes_core`);
+        ``"bodies"``: each configuration by the single-run fused kernel (one lane per body,
+        :func:`wheelvib.analysis.fused._fused_core`); ``"auto"``: ``"sparse"`` where it
+        applies to every configuration, else ``"lanes"``; None (default): ``"auto"`` from
+        SPARSE_MIN_CONFIGS configurations when numba is installed, else ``"lanes"``.
+        ``"lanes"`` and ``"bodies"`` give the same numbers bit for bit (tested);
+        ``"sparse"`` adds other sums and equals them to round-off (tested to 5e-12), and a
+        configuration's sparse numbers do not depend on the other configurations of the
+        call given ``structure`` (tested bit for bit). So a caller that needs a row's numbers
+        independent of the rows it is batched with fixes the layout (the sweep does: once
+        per sweep, from its row count) and passes ``structure``. The layout that ran is the
+        result's ``layout``.
+    structure : ndarray of bool, shape (n, n), optional
+        The entries of M_eff that any configuration of the model may have nonzero
+        (:func:`wheelvib.model.assembly.structural_pattern`): the sparse factor's
+        elimination order comes from it joined with the configurations' own nonzeros.
+        Without it, a link whose stiffness and damping are both zero in every configuration
+        of the call changes the order, and so the last bits of every number.
 
     Returns
     -------
@@ -864,7 +890,7 @@ def batch_ride_metrics(
     n_config, n = mats["mass"].shape[0], len(body_names)
     if not math.isfinite(float(start_s)):
         raise ParameterError(f"start_s must be finite, got {start_s!r}")
-    if layout not in LAYOUTS:
+    if layout is not None and layout not in LAYOUTS:
         raise ParameterError(f"layout must be one of {', '.join(LAYOUTS)}, got {layout!r}")
     wb = _body_indices(bodies, body_names, "bodies")
     sb = _body_indices(unweighted_bodies, body_names, "unweighted_bodies")
@@ -895,7 +921,7 @@ def batch_ride_metrics(
             window = window_samples(tau_s, fs)
             sos = weighting_sections(weighting, fs)
             u0 = np.concatenate([chunk.displacement_m[0], chunk.velocity_m_s[0]])
-            ran, sparse = _choose_layout(layout, mats, dt, scheme)
+            ran, sparse = _choose_layout(layout, mats, dt, scheme, structure)
             make = _BodyRun if ran == "bodies" else _LaneRun
             args = (mats, dt, scheme, u0, x0, v0, sos, window, weighting is not None, wb)
             run = make(*args, sb=sb, sparse=sparse) if sparse is not None else make(*args, sb=sb)

@@ -689,7 +689,16 @@ def _ldl(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def sparse_step_maps(
-    mass, damping, stiffness, input_stiffness, input_damping, beta, gamma, alpha, dt
+    mass,
+    damping,
+    stiffness,
+    input_stiffness,
+    input_damping,
+    beta,
+    gamma,
+    alpha,
+    dt,
+    pattern=None,
 ) -> SparseStepMaps | None:
     """The sparse record of :func:`solve_sparse` for a stack of configurations, or None.
 
@@ -713,6 +722,12 @@ def sparse_step_maps(
     input_stiffness, input_damping : ndarray, shape (B, n, p)
     beta, gamma, alpha, dt : float
         Newmark parameters, HHT alpha (0: plain Newmark) and the time step [s].
+    pattern : ndarray of bool, shape (n, n), optional
+        Entries that may be nonzero in any configuration of the model (e.g.
+        :func:`wheelvib.model.assembly.structural_pattern`): the elimination order is taken
+        from it joined with the stack's own nonzeros, so that stacks of different rows of
+        one model share the order, and so their numbers (an entry that is exactly zero
+        changes nothing: x - 0 y = x). Default: the stack's nonzeros alone.
     """
     M, C, K = (np.asarray(a, dtype=float) for a in (mass, damping, stiffness))
     K0, C0 = np.asarray(input_stiffness, dtype=float), np.asarray(input_damping, dtype=float)
@@ -724,7 +739,10 @@ def sparse_step_maps(
         np.abs(meff - np.swapaxes(meff, 1, 2)) > 8 * np.finfo(float).eps * scale
     ):
         return None
-    order = _minimum_degree(np.any(meff != 0, axis=0))
+    union = np.any(meff != 0, axis=0)
+    if pattern is not None:
+        union = union | np.asarray(pattern, dtype=bool)
+    order = _minimum_degree(union)
     perm = np.array(order)
     Ap = meff[:, perm][:, :, perm]
     low = np.tril(Ap)

@@ -170,6 +170,11 @@ class OutputContext:
     cushion_link : str or None
         Link of ``static_deflection_m`` and ``cushion_relative_*`` (default:
         :func:`wheelvib.design.occupant.find_cushion_link`).
+    batch_layout : str or None
+        Layout of the batch kernel for time-route rows stepped together
+        (:func:`wheelvib.analysis.batch_time.batch_ride_metrics` ``layout``); a sweep sets
+        it once for all its chunks, so that a row's numbers do not depend on the rows it
+        is stepped with. None: the batch's default.
     """
 
     ride: RideSpec | TimeRideSpec | None = field(default_factory=RideSpec)
@@ -177,6 +182,7 @@ class OutputContext:
     harmonic_frequency_hz: tuple[float, ...] = tuple(np.round(np.arange(0.5, 30.0001, 0.05), 6))
     weighting: str = "Wk"
     cushion_link: str | None = None
+    batch_layout: str | None = None
 
     @property
     def time_route(self) -> bool:

@@ -40,7 +40,7 @@ import os
 import time
 import tomllib
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -51,6 +51,7 @@ from wheelvib._compat import has_module, require_extra
 from wheelvib._version import __version__
 from wheelvib.analysis.batch_time import batch_ride_metrics
 from wheelvib.analysis.contact import uses_contact
+from wheelvib.analysis.fast import NUMBA_AVAILABLE
 from wheelvib.analysis.harmonic import frequency_grid
 from wheelvib.design.occupant import find_cushion_link
 from wheelvib.design.optimize import (
@@ -82,7 +83,7 @@ from wheelvib.limits import (
     require_cost,
     require_number,
 )
-from wheelvib.model.assembly import SystemMatrices, assemble, mass_diagonal
+from wheelvib.model.assembly import SystemMatrices, assemble, mass_diagonal, structural_pattern
 from wheelvib.model.io import model_from_dict, model_to_toml
 from wheelvib.model.topology import Model
 from wheelvib.processes import watched_process_pool
@@ -437,6 +438,8 @@ def _batch_time_outputs(
         x0="static",
         bodies=weighted,
         unweighted_bodies=plain,
+        layout=ctx.batch_layout,
+        structure=structural_pattern(models[0]),
     )
     res = np.empty((batch.a_w_m_s2.shape[0], len(outputs)))
     for j, body, suffix in wanted:
@@ -474,6 +477,20 @@ _WORKER_PRELOAD = ("wheelvib.design.sweep",)
 #: runs in this process when ``workers`` is not given: about a second of work, less than it
 #: takes to start worker processes.
 SMALL_SWEEP_WORK = 5_000_000
+
+
+#: Fewest rows for which a sweep's batched rows use the sparse factor's layout
+#: (``batch_ride_metrics(layout="auto")``, two blocks of 64 rows or more); smaller sweeps
+#: the dense lanes. Chosen once per sweep, from its row count, so every chunk of it runs
+#: the same layout whichever path computes it (in this process in groups of
+#: BATCH_GROUP_ROWS, in workers or on Dask a chunk at a time): the same table.
+SPARSE_SWEEP_ROWS = 128
+
+
+def batch_layout(n_rows: int) -> str:
+    """The batch kernel's layout for a sweep of ``n_rows`` rows (:data:`SPARSE_SWEEP_ROWS`;
+    the dense lanes without numba, where the sparse blocks' lanes run as Python loops)."""
+    return "auto" if n_rows >= SPARSE_SWEEP_ROWS and NUMBA_AVAILABLE else "lanes"
 
 
 #: Rows of a batched time-route sweep stepped together in one kernel call when the sweep
@@ -779,7 +796,7 @@ def run_sweep(
         done0 = n_chunks - len(todo)
         if max_chunks is not None:
             todo = todo[: max(0, int(max_chunks))]
-        ctx = definition.context()
+        ctx = replace(definition.context(), batch_layout=batch_layout(X.shape[0]))
         args = (definition.model_toml, definition.names)
         names = definition.names
         outputs = definition.outputs

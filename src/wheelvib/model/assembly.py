@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wheelvib.errors import ModelError
-from wheelvib.model.topology import Model
+from wheelvib.model.topology import PITCH_SUFFIX, Model
 
 
 @dataclass(frozen=True)
@@ -120,6 +120,29 @@ def link_vectors(model: Model) -> list[tuple[np.ndarray, np.ndarray]]:
                 g[dofs[node] + 1] += sign * (x - float(body.x_m))
         out.append((g, h))
     return out
+
+
+def structural_pattern(model: Model) -> np.ndarray:
+    """Entries of M, C and K that the model's structure lets be nonzero, whatever its values.
+
+    The diagonal, and for each link every pair of the DOFs of the bodies it joins (a
+    pitching body's bounce and pitch alike: link_vectors). Boolean, (n_dof, n_dof). The
+    nonzeros of :func:`assemble`'s matrices lie in it for any stiffness, damping and mass
+    (tested); a link whose stiffness and damping are both zero keeps its entries here. The
+    batch kernel's sparse factor takes its elimination order from it, so that every batch
+    of rows of one model shares the order (:func:`wheelvib.analysis.batch_time.
+    batch_ride_metrics` ``structure=``)."""
+    names = model.dof_names
+    index = {name: i for i, name in enumerate(names)}
+    pattern = np.eye(len(names), dtype=bool)
+
+    def dofs(node: str) -> list[int]:
+        return [index[d] for d in (node, f"{node}{PITCH_SUFFIX}") if d in index]
+
+    for ln in model.links:
+        d = dofs(ln.a) + dofs(ln.b)  # an input has no DOF
+        pattern[np.ix_(d, d)] = True
+    return pattern
 
 
 def gravity_mass_kg(model: Model) -> np.ndarray:
