@@ -77,13 +77,13 @@ OVERLAP_ENV = "WHEELVIB_OVERLAP"
 
 
 def default_overlap() -> bool:
-    """Whether a streamed ride overlaps its stages in threads when ``overlap=None``.
+    """"""Whether a streamed ride overlaps its stages in threads when ``overlap=None``.
 
-    :data:`OVERLAP_ENV` when set; otherwise on when this process may run on two or more
-    CPUs (its affinity, and a cgroup CPU quota of two or more where one is set:
-    :func:`cpu_quota`), and off inside a worker process (a sweep's, a calibration's or a Dask worker:
-    ``multiprocessing.parent_process()`` is set there), whose siblings already use the
-    cores.
+    :data:`OVERLAP_ENV` when set; otherwise on when this process may run on two or more CPUs
+    (its affinity, and a cgroup CPU quota of two or more where one is set:
+    :func:`cpu_quota`), and off inside a worker process (a sweep's, a calibration's or a
+    Dask worker: ``multiprocessing.parent_process()`` is set there), whose siblings already
+    use the cores.
     """
     env = os.environ.get(OVERLAP_ENV, "").strip().lower()
     if env:
@@ -98,12 +98,13 @@ def default_overlap() -> bool:
 
 
 def cpu_quota() -> float:
-    """The CPUs this process's cgroup may use at once (its CFS quota over its period: cgroup
-    v2 ``cpu.max``, v1 ``cpu.cfs_quota_us`` / ``cpu.cfs_period_us``, read at the cgroup
-    mount's root, which is the process's own cgroup inside a container's cgroup namespace;
-    a quota set on a parent cgroup outside one, e.g. systemd's ``CPUQuota``, is not seen);
-    ``inf`` without a quota or off Linux. A container limited to one CPU on a many-core host reports every
-    core in ``sched_getaffinity``, but two threads there only share that one CPU."""
+    """"""The CPUs this process's cgroup may use at once (its CFS quota over its period: cgroup v2
+    ``cpu.max``, v1 ``cpu.cfs_quota_us`` / ``cpu.cfs_period_us``, read at the cgroup mount's
+    root, which is the process's own cgroup inside a container's cgroup namespace; a quota
+    set on a parent cgroup outside one, e.g. systemd's ``CPUQuota``, is not seen); ``inf``
+    without a quota or off Linux. A container limited to one CPU on a many-core host reports
+    every core in ``sched_getaffinity``, but two threads there only share that one CPU.
+    """
     for path, split in (
         ("/sys/fs/cgroup/cpu.max", None),
         ("/sys/fs/cgroup/cpu/cpu.cfs_quota_us", "/sys/fs/cgroup/cpu/cpu.cfs_period_us"),
@@ -382,8 +383,9 @@ class Background:
         window, self._window = self._window, now
         if self._starved(window, now):
             self.adapt = False  # judged once for all (drain submits a call of its own)
+            after = self._submitted  # (drain submits a call of its own)
             self.drain()  # the calls queued run first, in order (raises their error)
-            self.fell_back_after = self._submitted
+            self.fell_back_after = after
             self._worker.close()
             self.overlap = False
             self.fell_back = True
