@@ -77,7 +77,7 @@ OVERLAP_ENV = "WHEELVIB_OVERLAP"
 
 
 def default_overlap() -> bool:
-    """"""Whether a streamed ride overlaps its stages in threads when ``overlap=None``.
+    """Whether a streamed ride overlaps its stages in threads when ``overlap=None``.
 
     :data:`OVERLAP_ENV` when set; otherwise on when this process may run on two or more CPUs
     (its affinity, and a cgroup CPU quota of two or more where one is set:
@@ -98,7 +98,7 @@ def default_overlap() -> bool:
 
 
 def cpu_quota() -> float:
-    """"""The CPUs this process's cgroup may use at once (its CFS quota over its period: cgroup v2
+    """The CPUs this process's cgroup may use at once (its CFS quota over its period: cgroup v2
     ``cpu.max``, v1 ``cpu.cfs_quota_us`` / ``cpu.cfs_period_us``, read at the cgroup mount's
     root, which is the process's own cgroup inside a container's cgroup namespace; a quota
     set on a parent cgroup outside one, e.g. systemd's ``CPUQuota``, is not seen); ``inf``
