@@ -387,30 +387,44 @@ def iter_random_road_inputs(
     )
     bounds = _chunk_bounds(n_t, chunk_samples)
     desc = _random_description(profile, v, layout.wheelbase_m, exact)
-    m = len(layout.input_names)
-    arena = OutputArena(n_t * (1 + 2 * m) + 64)
     dmax = max((off for _, off in wheel), default=0)
     if profile.n_points <= RANDOM_WHOLE_MAX_POINTS and n_t + dmax <= profile.n_points:
         yield from _whole_period_chunks(profile, v, wheel, bounds, OutputArena(n_t + 64),
                                         layout, desc, dt_s, n_t)  # fmt: skip
         return
+    m = len(layout.input_names)
+    arena = OutputArena(n_t * (1 + 2 * m) + 64)
     if profile.n_points <= RANDOM_WHOLE_MAX_POINTS:
-        whole = dict(zip(groups, _sample_groups(profile, list(groups)), strict=True))
-        for k0, k1 in bounds:
-            disp = arena.empty((k1 - k0, m))
-            vel = arena.empty((k1 - k0, m))
-            for p, (key, off) in enumerate(wheel):
-                h, dh = whole[key]
-                if off + k1 <= profile.n_points:  # the same numbers as the index modulo N
-                    idx = slice(off + k0, off + k1)
-                else:
-                    idx = (np.arange(k0, k1) + off) % profile.n_points
-                disp[:, p] = h[idx]
-                np.multiply(dh[idx], v, out=vel[:, p])
-            yield generated_inputs(arena.arange_times(k0, k1, dt_s), disp, vel,
-                                   layout.input_names, desc, dt_s)  # fmt: skip
+        yield from _wrapped_period_chunks(profile, v, groups, wheel, bounds, arena, layout,
+                                          desc, dt_s)  # fmt: skip
         return
-    keys = list(groups)
+    yield from _block_chunks(profile, v, groups, wheel, bounds, arena, layout, desc, dt_s)
+
+
+def _wrapped_period_chunks(profile, v, groups, wheel, bounds, arena, layout, desc, dt_s):
+    """The chunks of a ride longer than its (whole-evaluated) period: each group's period
+    held (:func:`_sample_groups`) and indexed modulo its length."""
+    m, N = len(layout.input_names), profile.n_points
+    whole = dict(zip(groups, _sample_groups(profile, list(groups)), strict=True))
+    for k0, k1 in bounds:
+        disp = arena.empty((k1 - k0, m))
+        vel = arena.empty((k1 - k0, m))
+        for p, (key, off) in enumerate(wheel):
+            h, dh = whole[key]
+            if off + k1 <= N:  # the same numbers as the index modulo N
+                idx = slice(off + k0, off + k1)
+            else:
+                idx = (np.arange(k0, k1) + off) % N
+            disp[:, p] = h[idx]
+            np.multiply(dh[idx], v, out=vel[:, p])
+        yield generated_inputs(arena.arange_times(k0, k1, dt_s), disp, vel,
+                               layout.input_names, desc, dt_s)  # fmt: skip
+
+
+def _block_chunks(profile, v, groups, wheel, bounds, arena, layout, desc, dt_s):
+    """The chunks of a period longer than ``RANDOM_WHOLE_MAX_POINTS``: the groups' chirp-z
+    blocks (:class:`_GridBlocks`), every grid point evaluated once for all wheels."""
+    m, keys = len(layout.input_names), list(groups)
     envs = {r: enveloped_profile(profile, r) for r in {k[2] for k in keys}}
     sampler = MultiBlockSampler([(envs[k[2]], k[0], k[1]) for k in keys])
     K = int(profile.band_spectra.shape[1])
