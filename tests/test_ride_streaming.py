@@ -207,10 +207,13 @@ def test_summary_only_ride_equals_in_memory_ride(paper_model, road, duration):
         )
 
 
-def test_chunked_random_road_memory_does_not_grow_with_duration(paper_model):
+def test_chunked_random_road_memory_does_not_grow_with_duration(paper_model, monkeypatch):
     """Peak allocation of the chunk generator grows with the duration only by the line
     spectrum (about 9 bytes per sample), not by the record (4 inputs x 2 x 8 = 64 bytes per
-    sample, what the in-memory inputs alone need)."""
+    sample, what the in-memory inputs alone need): the chirp-z blocks of a period above
+    RANDOM_WHOLE_MAX_POINTS (set to 0 here; a shorter period is evaluated whole, in the
+    bound tests/excitation/test_long_rides.py checks)."""
+    monkeypatch.setattr("wheelvib.excitation.wheels.RANDOM_WHOLE_MAX_POINTS", 0)
     spec = parse_road("iso8608:C")
     peaks, records = {}, {}
     for T in (400.0, 1600.0):
@@ -221,8 +224,10 @@ def test_chunked_random_road_memory_does_not_grow_with_duration(paper_model):
         peaks[T] = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
         records[T] = n * 4 * 2 * 8
-    # growth under a fifth of the record's growth (observed: about a seventh)
-    assert peaks[1600.0] - peaks[400.0] < 0.2 * (records[1600.0] - records[400.0])
+    # growth under 0.3 of the record's growth (observed: a quarter, both rides on the blocks,
+    # whose length and work arrays grow with the lines, K / 2; when the 400-s ride was
+    # evaluated whole, a seventh)
+    assert peaks[1600.0] - peaks[400.0] < 0.3 * (records[1600.0] - records[400.0])
     # each wheel radius has its own footprint-filtered line spectrum (casters and rear wheels:
     # two), so the peak is about half the in-memory record (observed 0.51), never all of it
     assert peaks[1600.0] < 0.6 * records[1600.0]

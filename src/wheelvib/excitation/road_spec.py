@@ -854,6 +854,15 @@ def record_cost(
         if summary_only and points > RANDOM_WHOLE_MAX_POINTS:
             block = min(RANDOM_BLOCK_MAX_POINTS, max(2**16, lines / 2))
             extra_points, per_point = lines + block, 8 * 16.0
+        elif summary_only:
+            # the whole period streamed (wheels._whole_period_columns): every input's height
+            # and slope columns of the period (2 m doubles a point: the chunks' memory), the
+            # two-row spectra work array (16 bytes a point) and five line spectra's worth
+            # (the road, its footprints, a request's lines, the profile's draws); traced
+            # peak of the default model's inputs 94 bytes a point at 5-60 min, this 93
+            # (docs/performance.md, "Long random rides (`long`)")
+            extra_points = points
+            per_point = 2 * m * 8.0 + 16.0 + 5 * 2 * 16.0 * lines / max(points, 1)
         else:
             extra_points, per_point = points, 4 * 2 * 8.0 + 2 * 16.0 * lines / max(points, 1)
     elif spec.kind in ("multisine", "sweep"):

@@ -385,14 +385,15 @@ def _sample_into(requests, outs) -> None:
     N = requests[0][0].n_points
     nb = N // 2 + 1
     X = np.empty((2, nb), dtype=complex)
-    n = requests[0][0].n_cycles_per_m
-    tw = 2j * np.pi * n
+    # sample_many's rows: their lines up to the band's end (every line if shifted), +0 above
+    widths = [nb if shift_m != 0.0 else min(nb, p.k_first + p.band_spectra.shape[1])
+              for p, shift_m, _ in requests]  # fmt: skip
+    # j 2 pi n_k of the lines written, elementwise those of 2j pi n_cycles_per_m (the
+    # lines above the band are not built: 12 bytes a grid point less of a long period)
+    tw = 2j * np.pi * (np.arange(max(widths)) / requests[0][0].period_m)
     c2r = _pocketfft_c2r()
     written = 0  # X[:, :written] may hold an earlier request's lines
-    for (p, shift_m, track), out in zip(requests, outs, strict=True):
-        # sample_many's row: its lines up to the band's end (every line if shifted), +0 above
-        top = min(nb, p.k_first + p.band_spectra.shape[1])
-        width = nb if shift_m != 0.0 else top
+    for (p, shift_m, track), out, width in zip(requests, outs, widths, strict=True):
         c = _spectra_to(p, width)[track]
         if shift_m != 0.0:
             c = c * np.exp(2j * np.pi * p.n_cycles_per_m * shift_m)

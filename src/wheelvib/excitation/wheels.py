@@ -335,7 +335,7 @@ RANDOM_ROAD_MAX_POINTS = 1 << 23
 #: transformed straight into the chunks' columns (64 bytes a point, no other temporaries
 #: of the period's size): raising the bound would be cheaper per step than the blocks, but
 #: would change those rides' chunked numbers by round-off (docs/performance.md).
-RANDOM_WHOLE_MAX_POINTS = 1 << 19
+RANDOM_WHOLE_MAX_POINTS = 1 << 22
 
 
 def _chunk_bounds(n: int, chunk: int):
