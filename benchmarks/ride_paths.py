@@ -7,8 +7,10 @@ Wk a_w, VDV, MTVV of every body, constant memory), the seed paper's model at dt 
 * linear ride over a sine road, an ISO 8608 random road, paving joints, a curb and a
   smooth bump (the road's inputs included, as a user runs it), and for each road its
   inputs alone (``RidePlan.road_chunks`` consumed: the split of a ride's cost between the
-  wheels' inputs and the dynamics and metrics), and the random road's between 9 and 11 min
-  (not with ``--quick``: a period above ``RANDOM_WHOLE_MAX_POINTS``, the chirp-z blocks);
+  wheels' inputs and the dynamics and metrics), and the random road's between 9 and 11 min,
+  inputs alone and the summary ride (not with ``--quick``; the chirp-z blocks before task
+  ``long``, the whole period since: ``RANDOM_WHOLE_MAX_POINTS``; the long summary row is
+  not one of the floor's ``summary, `` rows);
 * the same sine ride under the unilateral contact law (``contact="unilateral"``; the tyres
   never lift off on this road, so every step pays the evaluation of the law), and the
   curb under it (the rear tyres lift off once: the law's correction runs);
@@ -119,8 +121,9 @@ def bench_ride_paths(quick: bool) -> dict:
         ),
     ]
     paths += [(f"inputs only, {LABELS[k]}", inputs(ROADS[k])) for k in ROADS]
-    if not quick:  # a period above RANDOM_WHOLE_MAX_POINTS: the chirp-z blocks
+    if not quick:  # periods of 0.54-0.66 M points: evaluated whole since task `long`
         paths.append(("inputs only, random road, 9-11 min", inputs(ROADS["random"]), 540, 660))
+        paths.append(("long ride: summary, random road, 9-11 min", path(ROADS["random"]), 540, 660))
     rows = []
     for name, func, *durations in paths:
         func(2.0)  # compile / cache load, first touch

@@ -160,6 +160,17 @@ def watched_process_pool(
     pool.shutdown(wait=True)
 
 
+def available_cpus() -> int:
+    """CPUs this process may run on (its affinity mask on Linux, else ``os.cpu_count()``),
+    at least 1: the one count of threads a computation may use (the random road's
+    transforms, ``excitation.roads._workers``; a streamed ride's overlap,
+    ``analysis.streaming.default_overlap``, computes the same)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
 def worker_count(workers: int | None, n_tasks: int) -> int:
     """Workers to use for ``n_tasks`` tasks: ``workers`` (default the machine's cores), at
     most one per task, at least 1."""

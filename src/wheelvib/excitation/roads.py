@@ -50,7 +50,6 @@ from __future__ import annotations
 
 import functools
 import math
-import os
 import threading
 from dataclasses import dataclass
 
@@ -59,6 +58,7 @@ import scipy.fft
 import scipy.special
 
 from wheelvib.errors import ParameterError
+from wheelvib.processes import available_cpus
 
 #: Reference spatial frequency n0 [cycles/m] (ISO 8608:2016, 5.3).
 N0_CYCLES_PER_M = 0.1
@@ -486,13 +486,10 @@ FFT_WORKERS = 1
 
 
 def _workers(workers: int | None) -> int:
-    """``workers``, or :data:`FFT_WORKERS`, bounded by the CPUs available (at least 1)."""
+    """``workers``, or :data:`FFT_WORKERS`, bounded by the CPUs available (at least 1;
+    :func:`wheelvib.processes.available_cpus`, the count ``analysis.streaming`` takes)."""
     want = FFT_WORKERS if workers is None else workers
-    try:
-        cpus = len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):  # not on Linux
-        cpus = os.cpu_count() or 1
-    return max(1, min(int(want), cpus))
+    return max(1, min(int(want), available_cpus()))
 
 
 def _cis(theta: np.ndarray) -> np.ndarray:
