@@ -23,7 +23,7 @@ from wheelvib.excitation.wheels import (
     RANDOM_WHOLE_MAX_POINTS,
     iso8608_profile_for,
 )
-from wheelvib.limits import CLI_LIMITS, require_cost
+from wheelvib.limits import CLI_LIMITS, require_cost, time_route_cost
 from wheelvib.model.io import default_model
 from wheelvib.processes import available_cpus
 from wheelvib.ride import iter_road_inputs
@@ -51,6 +51,9 @@ def test_whole_route_estimate_bounds_its_traced_peak(model):
     spec = parse_road("iso8608:B")
     T = 120.0
     cost = record_cost(model, spec, 1.0, T, 1e-3, summary_only=True)
+    # the road's part: the estimate less the streamed chunk's (one chunk of every series)
+    chunk = time_route_cost(120_001, len(model.bodies), len(model.inputs), streamed=True)
+    road = cost.memory_bytes - chunk.memory_bytes
     tracemalloc.start()
     chunks = iter_road_inputs(model, spec, 1.0, T, 1e-3, 1, 16384)
     n = sum(c.n_samples for c in chunks)
@@ -58,13 +61,15 @@ def test_whole_route_estimate_bounds_its_traced_peak(model):
     tracemalloc.stop()
     assert n == 120_001
     N = chunks.profile.n_points
-    # traced 94 bytes a point of the period (docs/performance.md, "Long random rides")
-    assert 80 * N < peak < cost.memory_bytes < 2.0 * peak
+    # traced 94 bytes a point of the period, the estimate 129 (it adds pocketfft's own
+    # buffer and plan, 36 bytes a point, which tracemalloc does not see)
+    assert 80 * N < peak < road < 1.5 * peak
+    assert road > 125 * N
 
 
 def test_whole_route_estimate_refuses_before_allocating(model):
     """A streamed ride of a period just under the bound is estimated on the whole route
-    (about 90 bytes a point), one just over it on the blocks; both within the command
+    (about 130 bytes a point), one just over it on the blocks; both within the command
     line's budget. A budget of less is refused with the estimate, before any allocation
     (``require_cost`` is called on the estimate only)."""
     spec = parse_road("iso8608:B")
@@ -72,7 +77,7 @@ def test_whole_route_estimate_refuses_before_allocating(model):
                         summary_only=True)  # fmt: skip
     over = record_cost(model, spec, 1.0, 1.01 * RANDOM_WHOLE_MAX_POINTS * 1e-3, 1e-3,
                        summary_only=True)  # fmt: skip
-    assert under.memory_bytes > 85.0 * 0.99 * RANDOM_WHOLE_MAX_POINTS
+    assert under.memory_bytes > 125.0 * 0.99 * RANDOM_WHOLE_MAX_POINTS
     assert over.memory_bytes < 0.5 * under.memory_bytes
     require_cost(under, CLI_LIMITS, what="a 70-min ride")
     small = replace(CLI_LIMITS, max_memory_bytes=int(0.9 * under.memory_bytes))

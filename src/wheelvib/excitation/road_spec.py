@@ -857,12 +857,13 @@ def record_cost(
         elif summary_only:
             # the whole period streamed (wheels._whole_period_columns): every input's height
             # and slope columns of the period (2 m doubles a point: the chunks' memory), the
-            # two-row spectra work array (16 bytes a point) and five line spectra's worth
-            # (the road, its footprints, a request's lines, the profile's draws); traced
-            # peak of the default model's inputs 94 bytes a point at 5-60 min, this 93
-            # (docs/performance.md, "Long random rides (`long`)")
+            # two-row spectra work array (16 bytes a point), pocketfft's own work buffer and
+            # plan of the period (36 bytes a point: resident, not traced) and five line
+            # spectra's worth (the road, its footprints, a request's lines, the draws).
+            # Default model: traced peak 94 bytes a point at 5-60 min, peak resident 128;
+            # this 129 (docs/performance.md, "Long random rides (`long`)")
             extra_points = points
-            per_point = 2 * m * 8.0 + 16.0 + 5 * 2 * 16.0 * lines / max(points, 1)
+            per_point = 2 * m * 8.0 + 16.0 + 36.0 + 5 * 2 * 16.0 * lines / max(points, 1)
         else:
             extra_points, per_point = points, 4 * 2 * 8.0 + 2 * 16.0 * lines / max(points, 1)
     elif spec.kind in ("multisine", "sweep"):
