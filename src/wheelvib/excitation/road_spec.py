@@ -658,12 +658,13 @@ def _iter_road_only_inputs(
 
     Memory does not grow with the duration: random roads keep only the band's line spectrum
     (:class:`RandomProfile`) and evaluate the series block by block (chirp-z transform) --
-    a period of at most ``RANDOM_WHOLE_MAX_POINTS`` grid points (4 MB an array) is
-    evaluated whole, once, as in memory --, events and measured profiles build the fine grid
-    and the wheel envelopes per chunk with a halo of one wheel radius, sines are evaluated
-    per chunk. The concatenated chunks equal :func:`road_inputs` bit for bit for events,
-    measured profiles, sines and random roads of a whole-evaluated period, and to round-off
-    (about 1e-15 of the r.m.s. height) for longer random roads (tested). ``multisine`` and ``sweep``
+    a period of at most ``RANDOM_WHOLE_MAX_POINTS`` grid points (70 min at 1 m/s and 1 kHz;
+    about 128 bytes a point) is evaluated whole, once, as in memory --, events and
+    measured profiles build the fine grid and the wheel envelopes per chunk with a halo of
+    one wheel radius, sines are evaluated per chunk. The concatenated chunks equal
+    :func:`road_inputs` bit for bit for events, measured profiles, sines and random roads
+    of a whole-evaluated period, and to round-off (about 1e-15 of the r.m.s. height) for
+    longer random roads (tested). ``multisine`` and ``sweep``
     are built in memory and split (``constant_memory`` False).
     """
     spec = parse_road(spec_or_road) if isinstance(spec_or_road, str) else spec_or_road

@@ -326,15 +326,17 @@ RANDOM_BLOCK_MAX_POINTS = 1 << 20
 #: those of one period (ride notes say so).
 RANDOM_ROAD_MAX_POINTS = 1 << 23
 #: Largest period [grid points] that the chunked route evaluates whole, by one inverse FFT
-#: per track, delay group and output (heights, slopes), as the in-memory route does: 2^19
-#: points, 4 MB an array, 8.7 min at 1 m/s and 1 kHz (the evaluation's temporaries add
-#: about 50 MB at 2^20 points, which put a 17-min ride above the 1-h ride's 300 MB, so the
-#: bound is 2^19). The whole-period FFT costs about a third of the chirp-z blocks per
-#: point, and the chunks are then the in-memory inputs bit for bit; longer periods take the
-#: chirp-z blocks (memory bounded by the block). Since task ``rnd`` the whole period is
-#: transformed straight into the chunks' columns (64 bytes a point, no other temporaries
-#: of the period's size): raising the bound would be cheaper per step than the blocks, but
-#: would change those rides' chunked numbers by round-off (docs/performance.md).
+#: per track, footprint and output (heights, slopes) straight into the chunks' columns, as
+#: the in-memory route does (the chunks are its inputs bit for bit): 2^22 points, 69.9 min
+#: at 1 m/s and 1 kHz (task ``long``; 2^19 before, 8.7 min). The whole period costs a
+#: fraction of the chirp-z blocks a point, and more so the longer the ride (a 60-min ride's
+#: inputs 0.34-0.41 against 2.5-2.7 us/step CPU), in memory that grows with the period:
+#: about 128 bytes a point resident (the columns 2 m doubles, the spectra work array 16
+#: bytes, pocketfft's buffer and plan about 36), 470 MB at 1 h, which
+#: ``road_spec.record_cost`` estimates before anything is allocated. Longer periods (up to
+#: RANDOM_ROAD_MAX_POINTS, which stays above this bound) take the chirp-z blocks: memory
+#: bounded by the block, the same numbers to round-off (5e-15 of the r.m.s.).
+#: docs/performance.md, "Long random rides (`long`)".
 RANDOM_WHOLE_MAX_POINTS = 1 << 22
 
 
