@@ -7,10 +7,10 @@ Wk a_w, VDV, MTVV of every body, constant memory), the seed paper's model at dt 
 * linear ride over a sine road, an ISO 8608 random road, paving joints, a curb and a
   smooth bump (the road's inputs included, as a user runs it), and for each road its
   inputs alone (``RidePlan.road_chunks`` consumed: the split of a ride's cost between the
-  wheels' inputs and the dynamics and metrics), and the random road's between 9 and 11 min,
-  inputs alone and the summary ride (not with ``--quick``; the chirp-z blocks before task
-  ``long``, the whole period since: ``RANDOM_WHOLE_MAX_POINTS``; the long summary row is
-  not one of the floor's ``summary, `` rows);
+  wheels' inputs and the dynamics and metrics), and the random road's between 9 and 11 min
+  (inputs alone) and between 10 and 60 min (inputs alone and the summary ride; not with
+  ``--quick``; the chirp-z blocks before task ``long``, the whole period since:
+  ``RANDOM_WHOLE_MAX_POINTS``; the long rows are not the floor's ``summary, `` rows);
 * the same sine ride under the unilateral contact law (``contact="unilateral"``; the tyres
   never lift off on this road, so every step pays the evaluation of the law), and the
   curb under it (the rear tyres lift off once: the law's correction runs);
@@ -123,7 +123,15 @@ def bench_ride_paths(quick: bool) -> dict:
     paths += [(f"inputs only, {LABELS[k]}", inputs(ROADS[k])) for k in ROADS]
     if not quick:  # periods of 0.54-0.66 M points: evaluated whole since task `long`
         paths.append(("inputs only, random road, 9-11 min", inputs(ROADS["random"]), 540, 660))
-        paths.append(("long ride: summary, random road, 9-11 min", path(ROADS["random"]), 540, 660))
+        # 10 min to 1 h (task `long`): the whole period's transform is not linear in the
+        # period (its cost a point depends on the length's factors: 9-11 min differences
+        # one length against another), so the long rows take the slope over 10-60 min
+        paths.append(
+            ("long ride: inputs only, random road, 10-60 min", inputs(ROADS["random"]), 600, 3600)
+        )
+        paths.append(
+            ("long ride: summary, random road, 10-60 min", path(ROADS["random"]), 600, 3600)
+        )
     rows = []
     for name, func, *durations in paths:
         func(2.0)  # compile / cache load, first touch
