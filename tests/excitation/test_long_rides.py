@@ -26,7 +26,7 @@ from wheelvib.excitation.wheels import (
 from wheelvib.limits import CLI_LIMITS, require_cost, time_route_cost
 from wheelvib.model.io import default_model
 from wheelvib.processes import available_cpus
-from wheelvib.ride import iter_road_inputs
+from wheelvib.ride import iter_road_inputs, road_inputs
 
 
 @pytest.fixture(scope="module")
@@ -112,3 +112,49 @@ def test_fft_threads_are_bounded_by_the_cpus_this_process_may_use():
     assert roads._workers(10_000) == cpus
     assert roads._workers(0) == roads._workers(-3) == 1
     assert roads._workers(None) == min(roads.FFT_WORKERS, cpus)
+
+
+def test_split_factor_keeps_every_line_below_the_sub_nyquist():
+    """D divides N, at most 6, and the band's last line stays below (N / D) // 2; periods
+    of at most SPLIT_MIN_POINTS keep one transform (main's numbers, bit for bit)."""
+    big = roads.SPLIT_MIN_POINTS * 3 * 5 * 4  # divisible by 2, 3, 4, 5 and 6
+    assert roads._split_factor(roads.SPLIT_MIN_POINTS, 10) == 1
+    assert roads._split_factor(big, int(0.08 * big)) == 6
+    assert roads._split_factor(big, int(0.09 * big)) == 5  # 6 would alias
+    assert roads._split_factor(big, int(0.26 * big)) == 1  # the band too wide to split
+    assert roads._split_factor(big + 1, 10) in (1, 2, 3, 4, 5, 6)
+    for N in (big + 1, 3_645_000, 2_109_375, 1_310_720):
+        D = roads._split_factor(N, int(0.08 * N))
+        assert N % D == 0 and int(0.08 * N) <= (N // D) // 2
+
+
+@pytest.mark.parametrize("shift", [0.0, 0.37e-3])
+def test_split_transform_is_the_series_to_round_off(monkeypatch, shift):
+    """The D interleaved transforms give the one transform's samples to round-off (5e-16 of
+    the largest value measured; 1e-14 allowed) for both tracks, heights and slopes, and a
+    Fourier-shifted request (the lines above the band, zero, are left out)."""
+    prof = roads.generate_profile(1e-4, 60.0, 2e-3, seed=6, band_cycles_per_m=(0.5, 40.0))
+    N = prof.n_points
+    reqs = [(prof, shift, 0), (prof, shift, 1)]
+    monkeypatch.setattr(roads, "SPLIT_MIN_POINTS", 0)
+    top = prof.k_first + prof.band_spectra.shape[1]
+    assert roads._split_factor(N, top) > 1
+    split = [np.full((2, N), np.nan) for _ in reqs]
+    roads.sample_many_into(reqs, split, workers=1)
+    for (p, s, track), got in zip(reqs, split, strict=True):
+        h, dh = p.sample(s, track)
+        assert np.max(np.abs(got[0] - h)) < 1e-14 * np.max(np.abs(h))
+        assert np.max(np.abs(got[1] - dh)) < 1e-14 * np.max(np.abs(dh))
+
+
+def test_split_route_chunks_are_the_in_memory_inputs_bit_for_bit(model, monkeypatch):
+    """Both routes transform the period through ``sample_many_into``: with the split on,
+    the chunks are still the in-memory inputs bit for bit."""
+    monkeypatch.setattr(roads, "SPLIT_MIN_POINTS", 0)
+    spec = parse_road("iso8608:C")
+    ref, prof = road_inputs(model, spec, 1.0, 8.0, 1e-3, seed=4)
+    top = prof.k_first + prof.band_spectra.shape[1]
+    assert roads._split_factor(prof.n_points, top) > 1
+    parts = list(iter_road_inputs(model, spec, 1.0, 8.0, 1e-3, 4, 3000))
+    assert np.array_equal(np.concatenate([c.displacement_m for c in parts]), ref.displacement_m)
+    assert np.array_equal(np.concatenate([c.velocity_m_s for c in parts]), ref.velocity_m_s)

@@ -380,9 +380,76 @@ def sample_many_into(requests, outs, workers: int | None = None) -> None:
         raise errors[0]
 
 
+#: Periods [grid points] above which :func:`sample_many_into` transforms a request as D
+#: interleaved transforms of N / D points (:func:`_split_factor`; task ``long``): at most
+#: 2^19, the periods of main's chunked whole route, keep the one transform of N points.
+SPLIT_MIN_POINTS = 1 << 19
+
+
+def _split_factor(N: int, top: int) -> int:
+    """D of the split transform of a period of N points whose lines end below ``top``:
+    the largest D <= 6 dividing N with every line below the sub-transforms' Nyquist line
+    (top <= (N / D) // 2, so that each sub-spectrum is the lines themselves, no alias);
+    1 (one transform) for a period of at most :data:`SPLIT_MIN_POINTS`. At 1 kHz the
+    0.5-80 Hz band ends at 0.08 N: D up to 6."""
+    if N <= SPLIT_MIN_POINTS:
+        return 1
+    for d in (6, 5, 4, 3, 2):
+        if N % d == 0 and top <= (N // d) // 2:
+            return d
+    return 1
+
+
+def _sample_into_split(requests, outs, D: int) -> None:
+    """:func:`_sample_into` of a long period as D interleaved transforms: with M = N / D
+    and every line k below M / 2, the samples i = D j + r are
+
+        h_{Dj+r} = (1/N) sum_k X_k w_N^{k (Dj + r)} = (1/D) irfft_M(X_k w_N^{k r})_j,
+
+    one inverse real FFT of M points per residue r (written into ``out[:, r::D]``). The
+    same finite Fourier series as the one transform of N points, to round-off (5e-16 of
+    the largest value), at about 0.7 of its time on the 2-core VM (the sub-transforms are
+    cache-sized) and a D-th of its work array (docs/performance.md, "Long random rides")."""
+    p0 = requests[0][0]
+    N = p0.n_points
+    M = N // D
+    mb = M // 2 + 1
+    tops = [p.k_first + p.band_spectra.shape[1] for p, _, _ in requests]
+    top = max(tops)
+    n = np.arange(top) / p0.period_m
+    tw = 2j * np.pi * n
+    bases = []
+    for (p, shift_m, track), t in zip(requests, tops, strict=True):
+        # the lines above the band are zero (any shift): only the band's are transformed
+        c = _spectra_to(p, t)[track]
+        if shift_m != 0.0:
+            c = c * np.exp(2j * np.pi * n[:t] * shift_m)
+        h = c * (N / 2.0)
+        bases.append((h, h * tw[:t]))
+    Y = np.empty((2, mb), dtype=complex)
+    Y[:, top:] = 0.0
+    c2r = _pocketfft_c2r()
+    k = np.arange(top, dtype=np.int64)
+    for r in range(D):
+        phase = _cis(((k * r) % N) * (2.0 * np.pi / N))  # w_N^{k r}, reduced modulo N
+        phase *= 1.0 / D
+        for (h, dh), t, out in zip(bases, tops, outs, strict=True):
+            np.multiply(h, phase[:t], out=Y[0, :t])
+            np.multiply(dh, phase[:t], out=Y[1, :t])
+            if t < top:
+                Y[:, t:top] = 0.0
+            c2r(Y, (1,), M, False, 2, out[:, r::D], 1)
+
+
 def _sample_into(requests, outs) -> None:
-    """:func:`sample_many_into`'s loop on one thread (one work array)."""
+    """:func:`sample_many_into`'s loop on one thread (one work array); a period above
+    :data:`SPLIT_MIN_POINTS` as :func:`_sample_into_split`."""
     N = requests[0][0].n_points
+    top = max(p.k_first + p.band_spectra.shape[1] for p, _, _ in requests)
+    D = _split_factor(N, top)
+    if D > 1:
+        _sample_into_split(requests, outs, D)
+        return
     nb = N // 2 + 1
     X = np.empty((2, nb), dtype=complex)
     # sample_many's rows: their lines up to the band's end (every line if shifted), +0 above

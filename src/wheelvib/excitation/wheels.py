@@ -356,9 +356,10 @@ def iter_random_road_inputs(
 ):
     """:func:`random_road_inputs`, generated chunk by chunk in bounded memory.
 
-    A period of at most ``RANDOM_WHOLE_MAX_POINTS`` grid points is evaluated whole, once
-    (:meth:`RandomProfile.sample`, as :func:`random_road_inputs`: the chunks are its inputs
-    bit for bit). A longer one is evaluated with :meth:`RandomProfile.sample_block` in
+    A period of at most ``RANDOM_WHOLE_MAX_POINTS`` grid points (70 min at 1 m/s and 1 kHz)
+    is evaluated whole, once (:meth:`RandomProfile.sample`, as :func:`random_road_inputs`:
+    the chunks are its inputs bit for bit; about 128 bytes a grid point of the period while
+    the chunks are read). A longer one is evaluated with :meth:`RandomProfile.sample_block` in
     aligned blocks of ``RANDOM_BLOCK_POINTS`` grid points, each grid point once; the rear
     wheels read the same evaluated numbers as the front ones, so ``rear[i] == front[i - d]``
     holds bit for bit here too. Those samples equal the in-memory ones to round-off (about
