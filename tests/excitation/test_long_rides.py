@@ -69,15 +69,15 @@ def test_whole_route_estimate_bounds_its_traced_peak(model):
 
 def test_whole_route_estimate_refuses_before_allocating(model):
     """A streamed ride of a period just under the bound is estimated on the whole route
-    (about 130 bytes a point), one just over it on the blocks; both within the command
-    line's budget. A budget of less is refused with the estimate, before any allocation
-    (``require_cost`` is called on the estimate only)."""
+    (about 100 bytes a point: the split transforms), one just over it on the blocks; both
+    within the command line's budget. A budget of less is refused with the estimate,
+    before any allocation (``require_cost`` is called on the estimate only)."""
     spec = parse_road("iso8608:B")
     under = record_cost(model, spec, 1.0, 0.99 * RANDOM_WHOLE_MAX_POINTS * 1e-3, 1e-3,
                         summary_only=True)  # fmt: skip
     over = record_cost(model, spec, 1.0, 1.01 * RANDOM_WHOLE_MAX_POINTS * 1e-3, 1e-3,
                        summary_only=True)  # fmt: skip
-    assert under.memory_bytes > 125.0 * 0.99 * RANDOM_WHOLE_MAX_POINTS
+    assert under.memory_bytes > 90.0 * 0.99 * RANDOM_WHOLE_MAX_POINTS
     assert over.memory_bytes < 0.5 * under.memory_bytes
     require_cost(under, CLI_LIMITS, what="a 70-min ride")
     small = replace(CLI_LIMITS, max_memory_bytes=int(0.9 * under.memory_bytes))

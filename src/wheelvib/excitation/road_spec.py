@@ -56,7 +56,12 @@ from wheelvib.excitation.multisine import (
     multisine_inputs,
     swept_sine_inputs,
 )
-from wheelvib.excitation.roads import DEFAULT_WAVINESS, RandomProfile, class_value_m3
+from wheelvib.excitation.roads import (
+    DEFAULT_WAVINESS,
+    SPLIT_MIN_POINTS,
+    RandomProfile,
+    class_value_m3,
+)
 from wheelvib.excitation.sines import n_time_samples, sine_chunks, sine_inputs, time_vector
 from wheelvib.excitation.wheels import (
     DEFAULT_BAND_HZ,
@@ -857,14 +862,21 @@ def record_cost(
             extra_points, per_point = lines + block, 8 * 16.0
         elif summary_only:
             # the whole period streamed (wheels._whole_period_columns): every input's height
-            # and slope columns of the period (2 m doubles a point: the chunks' memory), the
-            # two-row spectra work array (16 bytes a point), pocketfft's own work buffer and
-            # plan of the period (36 bytes a point: resident, not traced) and five line
-            # spectra's worth (the road, its footprints, a request's lines, the draws).
-            # Default model: traced peak 94 bytes a point at 5-60 min, peak resident 128;
-            # this 129 (docs/performance.md, "Long random rides (`long`)")
+            # and slope columns of the period (2 m doubles a point: the chunks' memory) and
+            # the line spectra (the road, its footprints, a request's lines, the draws).
+            # One transform of the period (at most SPLIT_MIN_POINTS): its two-row work array
+            # (16 bytes a point) and pocketfft's own buffer and plan (36: resident, not
+            # traced), five spectra; default model traced 94 bytes a point, resident 128,
+            # this 129. Split into D transforms (longer periods, roads._sample_into_split):
+            # the requests' spectra held (ten spectra in all) and the sub-transforms' work
+            # (8); traced 93, resident 96 at 60 min, this 98 (docs/performance.md, "Long
+            # random rides (`long`)")
+            spectrum = 2 * 16.0 * lines / max(points, 1)
             extra_points = points
-            per_point = 2 * m * 8.0 + 16.0 + 36.0 + 5 * 2 * 16.0 * lines / max(points, 1)
+            if points > SPLIT_MIN_POINTS:
+                per_point = 2 * m * 8.0 + 8.0 + 10 * spectrum
+            else:
+                per_point = 2 * m * 8.0 + 16.0 + 36.0 + 5 * spectrum
         else:
             extra_points, per_point = points, 4 * 2 * 8.0 + 2 * 16.0 * lines / max(points, 1)
     elif spec.kind in ("multisine", "sweep"):
