@@ -664,7 +664,7 @@ def _iter_road_only_inputs(
     Memory does not grow with the duration: random roads keep only the band's line spectrum
     (:class:`RandomProfile`) and evaluate the series block by block (chirp-z transform) --
     a period of at most ``RANDOM_WHOLE_MAX_POINTS`` grid points (70 min at 1 m/s and 1 kHz;
-    about 128 bytes a point) is evaluated whole, once, as in memory --, events and
+    about 100 bytes a point) is evaluated whole, once, as in memory --, events and
     measured profiles build the fine grid and the wheel envelopes per chunk with a halo of
     one wheel radius, sines are evaluated per chunk. The concatenated chunks equal
     :func:`road_inputs` bit for bit for events, measured profiles, sines and random roads

@@ -330,10 +330,10 @@ RANDOM_ROAD_MAX_POINTS = 1 << 23
 #: the in-memory route does (the chunks are its inputs bit for bit): 2^22 points, 69.9 min
 #: at 1 m/s and 1 kHz (task ``long``; 2^19 before, 8.7 min). The whole period costs a
 #: fraction of the chirp-z blocks a point, and more so the longer the ride (a 60-min ride's
-#: inputs 0.34-0.41 against 2.5-2.7 us/step CPU), in memory that grows with the period:
-#: about 128 bytes a point resident (the columns 2 m doubles, the spectra work array 16
-#: bytes, pocketfft's buffer and plan about 36), 470 MB at 1 h, which
-#: ``road_spec.record_cost`` estimates before anything is allocated. Longer periods (up to
+#: inputs 0.31-0.32 against 2.5-2.7 us/step), in memory that grows with the period: the
+#: columns (2 m doubles a point) and the transforms' work, about 96 bytes a point resident
+#: above 2^19 points (``roads._sample_into_split``; 128 at most 2^19), 350 MB at 1 h,
+#: which ``road_spec.record_cost`` estimates before anything is allocated. Longer periods (up to
 #: RANDOM_ROAD_MAX_POINTS, which stays above this bound) take the chirp-z blocks: memory
 #: bounded by the block, the same numbers to round-off (5e-15 of the r.m.s.).
 #: docs/performance.md, "Long random rides (`long`)".
@@ -358,7 +358,7 @@ def iter_random_road_inputs(
 
     A period of at most ``RANDOM_WHOLE_MAX_POINTS`` grid points (70 min at 1 m/s and 1 kHz)
     is evaluated whole, once (:meth:`RandomProfile.sample`, as :func:`random_road_inputs`:
-    the chunks are its inputs bit for bit; about 128 bytes a grid point of the period while
+    the chunks are its inputs bit for bit; about 100 bytes a grid point of the period while
     the chunks are read). A longer one is evaluated with :meth:`RandomProfile.sample_block` in
     aligned blocks of ``RANDOM_BLOCK_POINTS`` grid points, each grid point once; the rear
     wheels read the same evaluated numbers as the front ones, so ``rear[i] == front[i - d]``
