@@ -16,7 +16,18 @@ m = round(tau fs) squared values per weighted body (B x m x n doubles: 104 MB fo
 configurations of the 13-DOF model at 1 kHz, 16 MB when two bodies are weighted), plus one
 chunk of wheel inputs shared by all. No (B, N, n) array exists.
 
-Layout. The default kernel (:func:`_lanes_core`, ``layout="lanes"``) steps LANES = 4
+Layouts. The default (``layout="auto"``) is ``"sparse"``: 64 configurations side by side (16
+in batches of fewer than 128), the step's solve by the sparse LDL^T factor of M_eff shared
+in pattern by all of them (:func:`wheelvib.analysis.step.solve_sparse`: about 190 multiply-
+adds a step for the 13-DOF model against the dense maps' 442, each one update of the block's
+lanes), the rest of the kernel that of the dense lanes below (the same :func:`_lanes_core`).
+A configuration's numbers do not depend on the others in the batch nor on the block width
+(tested bit for bit; strictly: on the batch's union pattern of M_eff, whose elimination
+order it sets, which is the model's for every batch of one model unless a link's stiffness
+and damping are both exactly zero in every configuration), and equal the dense layouts' to
+round-off (tested to 5e-12), not bit for bit. Where the factor does not apply (M_eff not
+symmetric positive definite) ``"auto"`` is ``"lanes"``. The dense kernel
+(:func:`_lanes_core`, ``layout="lanes"``) steps LANES = 4
 configurations side by side, the configuration the innermost, contiguous axis of every
 array: the step by the lane helpers of :mod:`wheelvib.analysis.step`, then the weighting and
 metric reductions of :func:`wheelvib.analysis.fused._fused_core`; the solve's multiply-adds
@@ -79,18 +90,24 @@ from wheelvib.analysis.modal import as_system
 from wheelvib.analysis.newmark import NewmarkScheme, get_scheme, spectral_radius
 from wheelvib.analysis.step import (
     LANES,
+    SPARSE_LANES,
+    SPARSE_LANES_SMALL,
     STEP_ALPHA,
     correct,
+    correct_predict,
     finish,
     padded_length,
     predict,
     solve_lanes,
+    solve_sparse,
+    solve_sparse_small,
+    sparse_step_maps,
     step_coefficients,
 )
 from wheelvib.analysis.timestep import check_time_step
 from wheelvib.errors import InputDataError, ParameterError, TimeStepError
 from wheelvib.excitation.base import WheelInputs
-from wheelvib.jit import njit_contract, njit_parallel, prange, warn_fallback
+from wheelvib.jit import njit_contract, njit_inline, njit_parallel, prange, warn_fallback
 from wheelvib.model.assembly import SystemMatrices
 from wheelvib.model.topology import Model
 
@@ -132,13 +149,28 @@ def _batch_chunk(
 _batch_compiled = njit_parallel(_batch_chunk)
 
 
+@njit_inline
+def _stat1(x_peak, x_blk2, a_peak, a_blk2, t, xi, yi):  # pragma: no cover - compiled
+    """Unweighted peak and block sum of squares of displacement ``xi`` and acceleration
+    ``yi`` at lane t (no branch: np.maximum, see the kernel)."""
+    x_peak[t] = np.maximum(x_peak[t], abs(xi))
+    x_blk2[t] += xi * xi
+    a_peak[t] = np.maximum(a_peak[t], abs(yi))
+    a_blk2[t] += yi * yi
+
+
 def _lanes_core(
-    PuT, PsT, PrT, c, U, U2, start, x, v, a, r, sos, wb, zf, ring, acc, ist, stat_from
-):  # pragma: no cover - compiled
-    """:func:`wheelvib.analysis.fused._fused_core` (linear) for LANES configurations side by
-    side: every array's last axis is the configuration (lane). Step maps ``PuT``
-    (2 p, n, LANES), ``PsT`` (2 n, n, LANES), ``PrT`` (n or 0, n, LANES); state (n, LANES);
-    ``wb`` the bodies whose weighted acceleration is reduced (nw of them: ``zf``
+    PuT, PsT, PrT, SI, SN, SV, c, U, U2, start, x, v, a, r, sos, wb, sb, zf, ring, acc, ist,
+    stat_from,
+):  # pragma: no cover - compiled  # fmt: skip
+    """:func:`wheelvib.analysis.fused._fused_core` (linear) for a block of configurations
+    side by side: every array's last axis is the configuration (lane), LANES of them with
+    the dense maps, SPARSE_LANES with the sparse record (``SI``, ``SN``, ``SV`` (n_values,
+    SPARSE_LANES) of :class:`wheelvib.analysis.step.SparseStepMaps`; empty for the dense
+    maps, whose ``PuT``, ``PsT`` are then empty). The description below is the dense one's.
+
+    Step maps ``PuT`` (2 p, n, LANES), ``PsT`` (2 n, n, LANES), ``PrT`` (n or 0, n, LANES);
+    state (n, LANES); ``wb`` the bodies whose weighted acceleration is reduced (nw of them: ``zf``
     (n_sec, 2, nw, LANES), ``ring`` (m, nw, LANES)); ``acc`` (N_ACC, n, LANES) with the
     weighted rows at the bodies' indices; ``ist`` (N_IST,) shared by the lanes.
 
@@ -148,12 +180,14 @@ def _lanes_core(
     and reductions as flat loops over (body, lane) that the loop vectoriser packs, so every
     configuration is bit for bit its single run."""
     n = x.shape[0]
-    nl = n * LANES
+    width = x.shape[1]  # LANES (dense maps) or the sparse record's width
+    sparse = SI.shape[0] > 0
+    nl = n * width
     hht = c[STEP_ALPHA] != 0.0
     nsec = sos.shape[0]
     m = ring.shape[0]
     nw = wb.shape[0]
-    nwl = nw * LANES
+    nwl = nw * width
     # flat views of the state (index i LANES + q) for the elementwise parts
     xf = x.reshape(nl)
     vf = v.reshape(nl)
@@ -162,9 +196,9 @@ def _lanes_core(
     out = rf if hht else af
     PuTf = PuT.reshape(PuT.size)  # the flat maps of step.solve_lanes
     PsTf = PsT.reshape(PsT.size)
-    xt = np.zeros((n, LANES))
-    vt = np.zeros((n, LANES))
-    an = np.zeros((n, LANES))
+    xt = np.zeros((n, width))
+    vt = np.zeros((n, width))
+    an = np.zeros((n, width))
     xtf = xt.reshape(nl)
     vtf = vt.reshape(nl)
     anf = an.reshape(nl)
@@ -188,37 +222,50 @@ def _lanes_core(
     w_win = np.empty(nwl)
     w_max = np.empty(nwl)
     for w in range(nw):
-        for q in range(LANES):
-            t = w * LANES + q
+        for q in range(width):
+            t = w * width + q
             w_blk2[t] = acc[B_W_SUM2, wb[w], q]
             w_blk4[t] = acc[B_W_SUM4, wb[w], q]
             w_peak[t] = acc[W_PEAK, wb[w], q]
             w_win[t] = acc[W_WIN, wb[w], q]
             w_max[t] = acc[W_WINMAX, wb[w], q]
+    # the sparse blocks predict once here, then in the corrector's pass (correct_predict:
+    # one pass over the lanes for three, 16 % of the bare step; not bit for bit the three
+    # passes, whose order of contraction LLVM may choose otherwise, so the dense lanes
+    # keep the passes of the single-configuration kernel, bit for bit its numbers)
+    predict(c, xf, vf, af, xtf, vtf, anf)
     for k in range(U.shape[0]):
         if k > 0 or start == 0:
-            predict(c, xf, vf, af, xtf, vtf, anf)
-            solve_lanes(PuTf, PsTf, PrT, c, U, U2, k, xt, vt, r, an)
-            correct(c, xf, vf, xtf, vtf, anf)
-            finish(c, af, rf, anf)
+            if sparse and width == SPARSE_LANES:
+                solve_sparse(SI, SN, SV, c, U, U2, k, xt, vt, r, an)
+                correct_predict(c, xf, vf, af, rf, xtf, vtf, anf)
+            elif sparse:
+                solve_sparse_small(SI, SN, SV, c, U, U2, k, xt, vt, r, an)
+                correct_predict(c, xf, vf, af, rf, xtf, vtf, anf)
+            else:
+                predict(c, xf, vf, af, xtf, vtf, anf)
+                solve_lanes(PuTf, PsTf, PrT, c, U, U2, k, xt, vt, r, an)
+                correct(c, xf, vf, xtf, vtf, anf)
+                finish(c, af, rf, anf)
         if k >= stat_from:
             # np.maximum, not max: the builtin's branch lets LLVM drop the store of the
             # unchanged peak, and the vectorised loop then stores with vmaskmovpd
             # (microcoded on this AMD Zen 3: 20 % of the kernel with 13 bodies weighted);
             # np.maximum is a select, stored unconditionally. Same value (an operand).
-            for t in range(nl):
-                xi = xf[t]
-                yi = out[t]
-                x_peak[t] = np.maximum(x_peak[t], abs(xi))
-                x_blk2[t] += xi * xi
-                a_peak[t] = np.maximum(a_peak[t], abs(yi))
-                a_blk2[t] += yi * yi
+            if sb.shape[0] == n:  # every body: one flat loop (the lanes of a body are few)
+                for t in range(nl):
+                    _stat1(x_peak, x_blk2, a_peak, a_blk2, t, xf[t], out[t])
+            else:  # the bodies with unweighted statistics (unweighted_bodies)
+                for h in range(sb.shape[0]):
+                    o = sb[h] * width
+                    for q in range(width):
+                        _stat1(x_peak, x_blk2, a_peak, a_blk2, o + q, xf[o + q], out[o + q])
             ist[I_STAT] += 1
         if nsec > 0:
             for w in range(nw):
-                o = wb[w] * LANES
-                for q in range(LANES):
-                    wv[w * LANES + q] = out[o + q]
+                o = wb[w] * width
+                for q in range(width):
+                    wv[w * width + q] = out[o + q]
             for s in range(nsec):
                 b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
                 for t in range(nwl):
@@ -257,37 +304,38 @@ def _lanes_core(
             flush_tiny(rf)
             flush_tiny(z1f)
             flush_tiny(z2f)
+            predict(c, xf, vf, af, xtf, vtf, anf)  # from the flushed state (sparse blocks)
         if ist[I_BLOCK] == FLUSH_SAMPLES:
             for i in range(n):
-                for q in range(LANES):
-                    acc[X_SUM2, i, q] += x_blk2[i * LANES + q]
-                    acc[A_SUM2, i, q] += a_blk2[i * LANES + q]
+                for q in range(width):
+                    acc[X_SUM2, i, q] += x_blk2[i * width + q]
+                    acc[A_SUM2, i, q] += a_blk2[i * width + q]
             for t in range(nl):
                 x_blk2[t] = 0.0
                 a_blk2[t] = 0.0
             for w in range(nw):
-                for q in range(LANES):
-                    acc[W_SUM2, wb[w], q] += w_blk2[w * LANES + q]
-                    acc[W_SUM4, wb[w], q] += w_blk4[w * LANES + q]
+                for q in range(width):
+                    acc[W_SUM2, wb[w], q] += w_blk2[w * width + q]
+                    acc[W_SUM4, wb[w], q] += w_blk4[w * width + q]
             for t in range(nwl):
                 w_blk2[t] = 0.0
                 w_blk4[t] = 0.0
             ist[I_BLOCK] = 0
     for s in range(nsec):
         for w in range(nw):
-            for q in range(LANES):
-                zf[s, 0, w, q] = z1[s, w * LANES + q]
-                zf[s, 1, w, q] = z2[s, w * LANES + q]
+            for q in range(width):
+                zf[s, 0, w, q] = z1[s, w * width + q]
+                zf[s, 1, w, q] = z2[s, w * width + q]
     for i in range(n):
-        for q in range(LANES):
-            t = i * LANES + q
+        for q in range(width):
+            t = i * width + q
             acc[X_PEAK, i, q] = x_peak[t]
             acc[B_X_SUM2, i, q] = x_blk2[t]
             acc[A_PEAK, i, q] = a_peak[t]
             acc[B_A_SUM2, i, q] = a_blk2[t]
     for w in range(nw):
-        for q in range(LANES):
-            t = w * LANES + q
+        for q in range(width):
+            t = w * width + q
             acc[B_W_SUM2, wb[w], q] = w_blk2[t]
             acc[B_W_SUM4, wb[w], q] = w_blk4[t]
             acc[W_PEAK, wb[w], q] = w_peak[t]
@@ -299,14 +347,15 @@ _lanes_core = njit_contract(_lanes_core)
 
 
 def _lanes_chunk(
-    PuT, PsT, PrT, c, U, U2, start, X, V, A, R, sos, wb, ZF, RING, ACC, IST, stat_from
-):  # pragma: no cover - compiled
+    PuT, PsT, PrT, SI, SN, SV, c, U, U2, start, X, V, A, R, sos, wb, sb, ZF, RING, ACC, IST,
+    stat_from,
+):  # pragma: no cover - compiled  # fmt: skip
     """One chunk for every block of LANES configurations (leading axis), each by
     :func:`_lanes_core`; the blocks run in parallel."""
     for blk in prange(PuT.shape[0]):
         _lanes_core(
-            PuT[blk], PsT[blk], PrT[blk], c, U, U2, start, X[blk], V[blk], A[blk], R[blk],
-            sos, wb, ZF[blk], RING[blk], ACC[blk], IST[blk], stat_from,
+            PuT[blk], PsT[blk], PrT[blk], SI, SN, SV[blk], c, U, U2, start, X[blk], V[blk],
+            A[blk], R[blk], sos, wb, sb, ZF[blk], RING[blk], ACC[blk], IST[blk], stat_from,
         )  # fmt: skip
 
 
@@ -479,6 +528,9 @@ class BatchRideMetrics:
         Unweighted peak and r.m.s. of acceleration [m/s^2].
     warnings : tuple of str
         Time-step warnings.
+    layout : str
+        The kernel layout that ran (:func:`batch_ride_metrics`: ``"sparse"``, ``"lanes"``
+        or ``"bodies"``).
     """
 
     body_names: tuple[str, ...]
@@ -498,6 +550,7 @@ class BatchRideMetrics:
     peak_acceleration_m_s2: np.ndarray = field(repr=False)
     rms_acceleration_m_s2: np.ndarray = field(repr=False)
     warnings: tuple[str, ...] = ()
+    layout: str = "lanes"
 
     @property
     def n_config(self) -> int:
@@ -541,6 +594,7 @@ class BatchRideMetrics:
             "tau_s": self.tau_s,
             "start_s": self.start_s,
             "warnings": list(self.warnings),
+            "layout": self.layout,
             "bodies": {
                 b: {k: getattr(self, k)[:, j].tolist() for k in self._metric_names()}
                 for j, b in enumerate(self.body_names)
@@ -551,9 +605,10 @@ class BatchRideMetrics:
 # ----------------------------------------------------------------------------- runs
 class _BodyRun:
     """The batch in the body-lane layout: each configuration by the single-run fused
-    kernel (``_batch_chunk``); ``wb`` is ignored (every body is weighted)."""
+    kernel (``_batch_chunk``); ``wb`` and ``sb`` are ignored (every body is weighted and
+    has its statistics; the caller blanks what was not asked for)."""
 
-    def __init__(self, mats, dt, scheme, u0, x0, v0, sos, window, weighted, wb):
+    def __init__(self, mats, dt, scheme, u0, x0, v0, sos, window, weighted, wb, sb=None):
         n_config = mats["mass"].shape[0]
         self.PuT, self.PsT, self.PrT, self.coef, npad = _step_maps(mats, dt, scheme)
         self.xs = _initial_states(mats, u0, x0, v0, npad)
@@ -582,51 +637,77 @@ class _BodyRun:
         return np.moveaxis(self.metric_state[2], 0, -1)
 
 
-def _to_lanes(arr: np.ndarray, n_blocks: int) -> np.ndarray:
-    """(B', ...) with B' = n_blocks LANES -> (n_blocks, ..., LANES), contiguous."""
-    out = arr.reshape((n_blocks, LANES) + arr.shape[1:])
+def _to_lanes(arr: np.ndarray, n_blocks: int, width: int = LANES) -> np.ndarray:
+    """(B', ...) with B' = n_blocks width -> (n_blocks, ..., width), contiguous."""
+    out = arr.reshape((n_blocks, width) + arr.shape[1:])
     return np.ascontiguousarray(np.moveaxis(out, 1, -1))
+
+
+def sparse_block_width(n_config: int) -> tuple[int, int]:
+    """(blocks, lanes) of the sparse layout for ``n_config`` configurations: blocks of
+    :data:`~wheelvib.analysis.step.SPARSE_LANES` (64) from two such blocks on, else of
+    SPARSE_LANES_SMALL (16: less padding, and two blocks for two cores from 17
+    configurations); the last block padded with copies of the last configuration. The
+    width does not change a configuration's numbers (:func:`wheelvib.analysis.step.
+    _sparse_solver`)."""
+    width = SPARSE_LANES if n_config >= 2 * SPARSE_LANES else SPARSE_LANES_SMALL
+    return -(-n_config // width), width
 
 
 class _LaneRun:
     """The batch in the configuration-lane layout (:func:`_lanes_core`): the
-    configurations padded to a multiple of LANES (copies of the last one, dropped from the
-    results), LANES to a block, the blocks in parallel."""
+    configurations padded to a multiple of the block width (copies of the last one,
+    dropped from the results), a block of them side by side, the blocks in parallel. With
+    the dense maps (``layout="lanes"``) the width is LANES; the sparse layout
+    (:class:`_SparseRun`) sets its own."""
 
-    def __init__(self, mats, dt, scheme, u0, x0, v0, sos, window, weighted, wb):
+    def __init__(
+        self, mats, dt, scheme, u0, x0, v0, sos, window, weighted, wb, sb=None, sparse=None
+    ):
         n_config, n, _ = mats["mass"].shape
         self.n_config = n_config
-        nb = -(-n_config // LANES)
-        self.n_blocks = nb
-        PuT, PsT, PrT, self.coef, npad = _step_maps(mats, dt, scheme)
-        xs = _initial_states(mats, u0, x0, v0, npad)
-        pad = nb * LANES - n_config
+        if sparse is None:
+            nb, width = -(-n_config // LANES), LANES
+        else:
+            nb, width = sparse_block_width(n_config)
+        self.n_blocks, self.width = nb, width
+        pad = nb * width - n_config
 
         def lanes(arr: np.ndarray) -> np.ndarray:
-            arr = arr[..., :n]
             if pad:
                 arr = np.concatenate([arr, np.repeat(arr[-1:], pad, axis=0)])
-            return _to_lanes(arr, nb)
+            return _to_lanes(arr, nb, width)
 
-        self.PuT, self.PsT = lanes(PuT), lanes(PsT)
-        self.PrT = lanes(PrT) if scheme.alpha != 0.0 else np.zeros((nb, 0, n, LANES))
-        self.xs = tuple(lanes(z) for z in xs)
+        if sparse is None:
+            PuT, PsT, PrT, self.coef, npad = _step_maps(mats, dt, scheme)
+            self.PuT, self.PsT = lanes(PuT[..., :n]), lanes(PsT[..., :n])
+            self.PrT = lanes(PrT[..., :n]) if scheme.alpha != 0.0 else np.zeros((nb, 0, n, LANES))
+            self.SI, self.SN = np.zeros((0, 2), np.int64), np.zeros(4, np.int64)
+            self.SV = np.zeros((nb, 0, width))
+        else:
+            self.coef = step_coefficients(scheme.beta, scheme.gamma, scheme.alpha, dt)
+            npad = padded_length(n)
+            self.PuT = self.PsT = self.PrT = np.zeros((nb, 0, n, width))
+            self.SI, self.SN, self.SV = sparse.index, sparse.counts, lanes(sparse.values)
+        xs = _initial_states(mats, u0, x0, v0, npad)
+        self.xs = tuple(lanes(z[..., :n]) for z in xs)
         self.wb = wb if weighted else np.zeros(0, np.int64)
+        self.sb = np.arange(n, dtype=np.int64) if sb is None else sb
         nw = self.wb.size
-        self.zf = np.zeros((nb, sos.shape[0], 2, nw, LANES))
-        self.ring = np.zeros((nb, window if weighted else 1, nw, LANES))
-        self.acc = np.zeros((nb, N_ACC, n, LANES))
+        self.zf = np.zeros((nb, sos.shape[0], 2, nw, width))
+        self.ring = np.zeros((nb, window if weighted else 1, nw, width))
+        self.acc = np.zeros((nb, N_ACC, n, width))
         self.acc[:, W_WINMAX] = -math.inf
         self.ist = np.zeros((nb, N_IST), dtype=np.int64)
 
     def advance(self, Y, Yd, start, sos, stat_from):
         _lanes_compiled(
-            self.PuT, self.PsT, self.PrT, self.coef, Y, Yd, start, *self.xs, sos, self.wb,
-            self.zf, self.ring, self.acc, self.ist, stat_from,
+            self.PuT, self.PsT, self.PrT, self.SI, self.SN, self.SV, self.coef, Y, Yd, start,
+            *self.xs, sos, self.wb, self.sb, self.zf, self.ring, self.acc, self.ist, stat_from,
         )  # fmt: skip
 
     def finite(self) -> np.ndarray:
-        ok = np.all(np.isfinite(np.concatenate(self.xs, axis=1)), axis=1)  # (nb, LANES)
+        ok = np.all(np.isfinite(np.concatenate(self.xs, axis=1)), axis=1)  # (nb, width)
         return ok.reshape(-1)[: self.n_config]
 
     def n_stat(self) -> int:
@@ -636,13 +717,57 @@ class _LaneRun:
         return self.ist[0]
 
     def state_of(self, b: int):
-        blk, q = divmod(b, LANES)
+        blk, q = divmod(b, self.width)
         return self.acc[blk, :, :, q], self.ist[blk]
 
     def acc_all(self) -> np.ndarray:
         """Every configuration's accumulators, (N_ACC, n, B) (a copy; padding dropped)."""
-        acc = np.moveaxis(self.acc, 0, -2)  # (N_ACC, n, nb, LANES)
+        acc = np.moveaxis(self.acc, 0, -2)  # (N_ACC, n, nb, width)
         return acc.reshape(acc.shape[:2] + (-1,))[:, :, : self.n_config]
+
+
+def _body_indices(names: Sequence[str] | None, body_names, field: str) -> np.ndarray:
+    """Sorted indices of ``names`` among ``body_names`` (every body for None); an unknown
+    name is refused with the field that gave it."""
+    if names is None:
+        return np.arange(len(body_names), dtype=np.int64)
+    if isinstance(names, str):
+        names = [names]
+    unknown = [b for b in names if b not in body_names]
+    if unknown:
+        raise ParameterError(
+            f"unknown bodies {unknown} in {field}=; the model's bodies are {list(body_names)}"
+        )
+    return np.array(sorted({body_names.index(b) for b in names}), dtype=np.int64)
+
+
+#: The layouts of :func:`batch_ride_metrics`.
+LAYOUTS = ("auto", "sparse", "lanes", "bodies")
+
+
+def _choose_layout(layout: str, mats, dt: float, scheme: NewmarkScheme):
+    """(layout that runs, sparse record or None) for the ``layout`` asked for."""
+    if layout in ("lanes", "bodies"):
+        return layout, None
+    sparse = _sparse_maps(mats, dt, scheme)
+    if sparse is not None:
+        return "sparse", sparse
+    if layout == "sparse":
+        raise ParameterError(
+            "layout='sparse' needs a symmetric positive definite effective mass matrix "
+            "M + (1 + alpha)(gamma dt C + beta dt^2 K) in every configuration; use "
+            "layout='lanes' (dense maps) for these matrices"
+        )
+    return "lanes", None
+
+
+def _sparse_maps(mats, dt: float, scheme: NewmarkScheme):
+    """The sparse step record of the stack (:func:`wheelvib.analysis.step.sparse_step_maps`),
+    or None where the factor does not apply."""
+    return sparse_step_maps(
+        mats["mass"], mats["damping"], mats["stiffness"], mats["input_stiffness"],
+        mats["input_damping"], scheme.beta, scheme.gamma, scheme.alpha, dt,
+    )  # fmt: skip
 
 
 # ----------------------------------------------------------------------------- public API
@@ -659,7 +784,8 @@ def batch_ride_metrics(
     f_interest_hz: float = 30.0,
     progress=None,
     bodies: Sequence[str] | None = None,
-    layout: str = "lanes",
+    layout: str = "auto",
+    unweighted_bodies: Sequence[str] | None = None,
 ) -> BatchRideMetrics:
     """ISO 2631-1 metrics of B configurations ridden over the same road, in one kernel call.
 
@@ -699,12 +825,23 @@ def batch_ride_metrics(
         Bodies whose weighted metrics (a_w, VDV, MTVV, crest factor, peak |a_w|) are
         computed; the others' are NaN (their weighting filter does not run). Default: every
         body. The unweighted peaks and r.m.s. cover every body in any case.
-    layout : {"lanes", "bodies"}
-        ``"lanes"`` (default): LANES configurations side by side in the vector lanes
-        (:func:`_lanes_core`); ``"bodies"``: each configuration by the single-run fused
-        kernel (one lane per body, :func:`wheelvib.analysis.fused._fused_core`). The two
-        give the same numbers bit for bit (tested); ``"bodies"`` is kept for that check
-        and for ``benchmarks/speed.py``.
+    unweighted_bodies : sequence of str, optional
+        Bodies whose unweighted peaks and r.m.s. of displacement and acceleration are
+        computed; the others' are NaN (their statistics are not gathered: about 15 % of a
+        sparse block's step). Default: every body. A sweep passes the bodies of its
+        ``<body>_rms_acceleration`` outputs.
+    layout : {"auto", "sparse", "lanes", "bodies"}
+        ``"sparse"``: :data:`~wheelvib.analysis.step.SPARSE_LANES` (64) configurations
+        side by side in the vector lanes, the step's solve by the sparse LDL^T factor of M_eff
+        (:func:`wheelvib.analysis.step.solve_sparse`; a ParameterError where it does not
+        apply: M_eff not symmetric positive definite); ``"lanes"``: LANES configurations
+        side by side with the dense step maps (:func:`_lanes_core`); ``"bodies"``: each
+        configuration by the single-run fused kernel (one lane per body,
+        :func:`wheelvib.analysis.fused._fused_core`). ``"lanes"`` and ``"bodies"`` give the
+        same numbers bit for bit (tested); ``"sparse"`` adds other sums and equals them to
+        round-off (tested to 5e-12; a configuration's numbers do not depend on the other
+        configurations of the batch). ``"auto"`` (default): ``"sparse"`` where it applies,
+        else ``"lanes"``. The layout that ran is the result's ``layout``.
 
     Returns
     -------
@@ -727,17 +864,10 @@ def batch_ride_metrics(
     n_config, n = mats["mass"].shape[0], len(body_names)
     if not math.isfinite(float(start_s)):
         raise ParameterError(f"start_s must be finite, got {start_s!r}")
-    if layout not in ("lanes", "bodies"):
-        raise ParameterError(f"layout must be 'lanes' or 'bodies', got {layout!r}")
-    if bodies is None:
-        wb = np.arange(n, dtype=np.int64)
-    else:
-        unknown = [b for b in bodies if b not in body_names]
-        if unknown:
-            raise ParameterError(
-                f"unknown bodies {unknown} in bodies=; the model's bodies are {list(body_names)}"
-            )
-        wb = np.array(sorted({body_names.index(b) for b in bodies}), dtype=np.int64)
+    if layout not in LAYOUTS:
+        raise ParameterError(f"layout must be one of {', '.join(LAYOUTS)}, got {layout!r}")
+    wb = _body_indices(bodies, body_names, "bodies")
+    sb = _body_indices(unweighted_bodies, body_names, "unweighted_bodies")
     total = int(getattr(chunks, "n_samples", 0) or 0)
     names_holder = SystemMatrices(
         mats["mass"][0],
@@ -765,8 +895,10 @@ def batch_ride_metrics(
             window = window_samples(tau_s, fs)
             sos = weighting_sections(weighting, fs)
             u0 = np.concatenate([chunk.displacement_m[0], chunk.velocity_m_s[0]])
-            make = _LaneRun if layout == "lanes" else _BodyRun
-            run = make(mats, dt, scheme, u0, x0, v0, sos, window, weighting is not None, wb)
+            ran, sparse = _choose_layout(layout, mats, dt, scheme)
+            make = _BodyRun if ran == "bodies" else _LaneRun
+            args = (mats, dt, scheme, u0, x0, v0, sos, window, weighting is not None, wb)
+            run = make(*args, sb=sb, sparse=sparse) if sparse is not None else make(*args, sb=sb)
             start = 1
         else:
             start = 0
@@ -809,6 +941,10 @@ def batch_ride_metrics(
         skipped = np.setdiff1d(np.arange(n), wb)
         for k in METRICS[:5]:
             values[k][:, skipped] = math.nan
+    if sb.size < n:
+        skipped = np.setdiff1d(np.arange(n), sb)
+        for k in METRICS[5:]:
+            values[k][:, skipped] = math.nan
     nan = np.full((n_config, n), math.nan)
     return BatchRideMetrics(
         body_names=tuple(body_names),
@@ -828,4 +964,5 @@ def batch_ride_metrics(
         peak_acceleration_m_s2=values["peak_acceleration_m_s2"],
         rms_acceleration_m_s2=values["rms_acceleration_m_s2"],
         warnings=tuple(warns),
+        layout=ran,
     )
