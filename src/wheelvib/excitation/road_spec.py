@@ -56,7 +56,12 @@ from wheelvib.excitation.multisine import (
     multisine_inputs,
     swept_sine_inputs,
 )
-from wheelvib.excitation.roads import DEFAULT_WAVINESS, RandomProfile, class_value_m3
+from wheelvib.excitation.roads import (
+    DEFAULT_WAVINESS,
+    SPLIT_MIN_POINTS,
+    RandomProfile,
+    class_value_m3,
+)
 from wheelvib.excitation.sines import n_time_samples, sine_chunks, sine_inputs, time_vector
 from wheelvib.excitation.wheels import (
     DEFAULT_BAND_HZ,
@@ -658,12 +663,13 @@ def _iter_road_only_inputs(
 
     Memory does not grow with the duration: random roads keep only the band's line spectrum
     (:class:`RandomProfile`) and evaluate the series block by block (chirp-z transform) --
-    a period of at most ``RANDOM_WHOLE_MAX_POINTS`` grid points (4 MB an array) is
-    evaluated whole, once, as in memory --, events and measured profiles build the fine grid
-    and the wheel envelopes per chunk with a halo of one wheel radius, sines are evaluated
-    per chunk. The concatenated chunks equal :func:`road_inputs` bit for bit for events,
-    measured profiles, sines and random roads of a whole-evaluated period, and to round-off
-    (about 1e-15 of the r.m.s. height) for longer random roads (tested). ``multisine`` and ``sweep``
+    a period of at most ``RANDOM_WHOLE_MAX_POINTS`` grid points (70 min at 1 m/s and 1 kHz;
+    about 100 bytes a point) is evaluated whole, once, as in memory --, events and
+    measured profiles build the fine grid and the wheel envelopes per chunk with a halo of
+    one wheel radius, sines are evaluated per chunk. The concatenated chunks equal
+    :func:`road_inputs` bit for bit for events, measured profiles, sines and random roads
+    of a whole-evaluated period, and to round-off (about 1e-15 of the r.m.s. height) for
+    longer random roads (tested). ``multisine`` and ``sweep``
     are built in memory and split (``constant_memory`` False).
     """
     spec = parse_road(spec_or_road) if isinstance(spec_or_road, str) else spec_or_road
@@ -854,6 +860,23 @@ def record_cost(
         if summary_only and points > RANDOM_WHOLE_MAX_POINTS:
             block = min(RANDOM_BLOCK_MAX_POINTS, max(2**16, lines / 2))
             extra_points, per_point = lines + block, 8 * 16.0
+        elif summary_only:
+            # the whole period streamed (wheels._whole_period_columns): every input's height
+            # and slope columns of the period (2 m doubles a point: the chunks' memory) and
+            # the line spectra (the road, its footprints, a request's lines, the draws).
+            # One transform of the period (at most SPLIT_MIN_POINTS): its two-row work array
+            # (16 bytes a point) and pocketfft's own buffer and plan (36: resident, not
+            # traced), five spectra; default model traced 94 bytes a point, resident 128,
+            # this 129. Split into D transforms (longer periods, roads._sample_into_split):
+            # the requests' spectra held (ten spectra in all) and the sub-transforms' work
+            # (8); traced 93, resident 96 at 60 min, this 98 (docs/performance.md, "Long
+            # random rides (`long`)")
+            spectrum = 2 * 16.0 * lines / max(points, 1)
+            extra_points = points
+            if points > SPLIT_MIN_POINTS:
+                per_point = 2 * m * 8.0 + 8.0 + 10 * spectrum
+            else:
+                per_point = 2 * m * 8.0 + 16.0 + 36.0 + 5 * spectrum
         else:
             extra_points, per_point = points, 4 * 2 * 8.0 + 2 * 16.0 * lines / max(points, 1)
     elif spec.kind in ("multisine", "sweep"):

@@ -50,7 +50,6 @@ from __future__ import annotations
 
 import functools
 import math
-import os
 import threading
 from dataclasses import dataclass
 
@@ -59,6 +58,7 @@ import scipy.fft
 import scipy.special
 
 from wheelvib.errors import ParameterError
+from wheelvib.processes import available_cpus
 
 #: Reference spatial frequency n0 [cycles/m] (ISO 8608:2016, 5.3).
 N0_CYCLES_PER_M = 0.1
@@ -380,19 +380,87 @@ def sample_many_into(requests, outs, workers: int | None = None) -> None:
         raise errors[0]
 
 
+#: Periods [grid points] above which :func:`sample_many_into` transforms a request as D
+#: interleaved transforms of N / D points (:func:`_split_factor`; task ``long``): at most
+#: 2^19, the periods of main's chunked whole route, keep the one transform of N points.
+SPLIT_MIN_POINTS = 1 << 19
+
+
+def _split_factor(N: int, top: int) -> int:
+    """D of the split transform of a period of N points whose lines end below ``top``:
+    the largest D <= 6 dividing N with every line below the sub-transforms' Nyquist line
+    (top <= (N / D) // 2, so that each sub-spectrum is the lines themselves, no alias);
+    1 (one transform) for a period of at most :data:`SPLIT_MIN_POINTS`. At 1 kHz the
+    0.5-80 Hz band ends at 0.08 N: D up to 6."""
+    if N <= SPLIT_MIN_POINTS:
+        return 1
+    for d in (6, 5, 4, 3, 2):
+        if N % d == 0 and top <= (N // d) // 2:
+            return d
+    return 1
+
+
+def _sample_into_split(requests, outs, D: int) -> None:
+    """:func:`_sample_into` of a long period as D interleaved transforms: with M = N / D
+    and every line k below M / 2, the samples i = D j + r are
+
+        h_{Dj+r} = (1/N) sum_k X_k w_N^{k (Dj + r)} = (1/D) irfft_M(X_k w_N^{k r})_j,
+
+    one inverse real FFT of M points per residue r (written into ``out[:, r::D]``). The
+    same finite Fourier series as the one transform of N points, to round-off (5e-16 of
+    the largest value), at about 0.7 of its time on the 2-core VM (the sub-transforms are
+    cache-sized) and a D-th of its work array (docs/performance.md, "Long random rides")."""
+    p0 = requests[0][0]
+    N = p0.n_points
+    M = N // D
+    mb = M // 2 + 1
+    tops = [p.k_first + p.band_spectra.shape[1] for p, _, _ in requests]
+    top = max(tops)
+    n = np.arange(top) / p0.period_m
+    tw = 2j * np.pi * n
+    bases = []
+    for (p, shift_m, track), t in zip(requests, tops, strict=True):
+        # the lines above the band are zero (any shift): only the band's are transformed
+        c = _spectra_to(p, t)[track]
+        if shift_m != 0.0:
+            c = c * np.exp(2j * np.pi * n[:t] * shift_m)
+        h = c * (N / 2.0)
+        bases.append((h, h * tw[:t]))
+    Y = np.empty((2, mb), dtype=complex)
+    Y[:, top:] = 0.0
+    c2r = _pocketfft_c2r()
+    k = np.arange(top, dtype=np.int64)
+    for r in range(D):
+        phase = _cis(((k * r) % N) * (2.0 * np.pi / N))  # w_N^{k r}, reduced modulo N
+        phase *= 1.0 / D
+        for (h, dh), t, out in zip(bases, tops, outs, strict=True):
+            np.multiply(h, phase[:t], out=Y[0, :t])
+            np.multiply(dh, phase[:t], out=Y[1, :t])
+            if t < top:
+                Y[:, t:top] = 0.0
+            c2r(Y, (1,), M, False, 2, out[:, r::D], 1)
+
+
 def _sample_into(requests, outs) -> None:
-    """:func:`sample_many_into`'s loop on one thread (one work array)."""
+    """:func:`sample_many_into`'s loop on one thread (one work array); a period above
+    :data:`SPLIT_MIN_POINTS` as :func:`_sample_into_split`."""
     N = requests[0][0].n_points
+    top = max(p.k_first + p.band_spectra.shape[1] for p, _, _ in requests)
+    D = _split_factor(N, top)
+    if D > 1:
+        _sample_into_split(requests, outs, D)
+        return
     nb = N // 2 + 1
     X = np.empty((2, nb), dtype=complex)
-    n = requests[0][0].n_cycles_per_m
-    tw = 2j * np.pi * n
+    # sample_many's rows: their lines up to the band's end (every line if shifted), +0 above
+    widths = [nb if shift_m != 0.0 else min(nb, p.k_first + p.band_spectra.shape[1])
+              for p, shift_m, _ in requests]  # fmt: skip
+    # j 2 pi n_k of the lines written, elementwise those of 2j pi n_cycles_per_m (the
+    # lines above the band are not built: 12 bytes a grid point less of a long period)
+    tw = 2j * np.pi * (np.arange(max(widths)) / requests[0][0].period_m)
     c2r = _pocketfft_c2r()
     written = 0  # X[:, :written] may hold an earlier request's lines
-    for (p, shift_m, track), out in zip(requests, outs, strict=True):
-        # sample_many's row: its lines up to the band's end (every line if shifted), +0 above
-        top = min(nb, p.k_first + p.band_spectra.shape[1])
-        width = nb if shift_m != 0.0 else top
+    for (p, shift_m, track), out, width in zip(requests, outs, widths, strict=True):
         c = _spectra_to(p, width)[track]
         if shift_m != 0.0:
             c = c * np.exp(2j * np.pi * p.n_cycles_per_m * shift_m)
@@ -485,13 +553,10 @@ FFT_WORKERS = 1
 
 
 def _workers(workers: int | None) -> int:
-    """``workers``, or :data:`FFT_WORKERS`, bounded by the CPUs available (at least 1)."""
+    """``workers``, or :data:`FFT_WORKERS`, bounded by the CPUs available (at least 1;
+    :func:`wheelvib.processes.available_cpus`, the count ``analysis.streaming`` takes)."""
     want = FFT_WORKERS if workers is None else workers
-    try:
-        cpus = len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):  # not on Linux
-        cpus = os.cpu_count() or 1
-    return max(1, min(int(want), cpus))
+    return max(1, min(int(want), available_cpus()))
 
 
 def _cis(theta: np.ndarray) -> np.ndarray:

@@ -326,16 +326,18 @@ RANDOM_BLOCK_MAX_POINTS = 1 << 20
 #: those of one period (ride notes say so).
 RANDOM_ROAD_MAX_POINTS = 1 << 23
 #: Largest period [grid points] that the chunked route evaluates whole, by one inverse FFT
-#: per track, delay group and output (heights, slopes), as the in-memory route does: 2^19
-#: points, 4 MB an array, 8.7 min at 1 m/s and 1 kHz (the evaluation's temporaries add
-#: about 50 MB at 2^20 points, which put a 17-min ride above the 1-h ride's 300 MB, so the
-#: bound is 2^19). The whole-period FFT costs about a third of the chirp-z blocks per
-#: point, and the chunks are then the in-memory inputs bit for bit; longer periods take the
-#: chirp-z blocks (memory bounded by the block). Since task ``rnd`` the whole period is
-#: transformed straight into the chunks' columns (64 bytes a point, no other temporaries
-#: of the period's size): raising the bound would be cheaper per step than the blocks, but
-#: would change those rides' chunked numbers by round-off (docs/performance.md).
-RANDOM_WHOLE_MAX_POINTS = 1 << 19
+#: per track, footprint and output (heights, slopes) straight into the chunks' columns, as
+#: the in-memory route does (the chunks are its inputs bit for bit): 2^22 points, 69.9 min
+#: at 1 m/s and 1 kHz (task ``long``; 2^19 before, 8.7 min). The whole period costs a
+#: fraction of the chirp-z blocks a point, and more so the longer the ride (a 60-min ride's
+#: inputs 0.31-0.32 against 2.5-2.7 us/step), in memory that grows with the period: the
+#: columns (2 m doubles a point) and the transforms' work, about 96 bytes a point resident
+#: above 2^19 points (``roads._sample_into_split``; 128 at most 2^19), 350 MB at 1 h,
+#: which ``road_spec.record_cost`` estimates before anything is allocated. Longer periods (up to
+#: RANDOM_ROAD_MAX_POINTS, which stays above this bound) take the chirp-z blocks: memory
+#: bounded by the block, the same numbers to round-off (5e-15 of the r.m.s.).
+#: docs/performance.md, "Long random rides (`long`)".
+RANDOM_WHOLE_MAX_POINTS = 1 << 22
 
 
 def _chunk_bounds(n: int, chunk: int):
@@ -354,9 +356,10 @@ def iter_random_road_inputs(
 ):
     """:func:`random_road_inputs`, generated chunk by chunk in bounded memory.
 
-    A period of at most ``RANDOM_WHOLE_MAX_POINTS`` grid points is evaluated whole, once
-    (:meth:`RandomProfile.sample`, as :func:`random_road_inputs`: the chunks are its inputs
-    bit for bit). A longer one is evaluated with :meth:`RandomProfile.sample_block` in
+    A period of at most ``RANDOM_WHOLE_MAX_POINTS`` grid points (70 min at 1 m/s and 1 kHz)
+    is evaluated whole, once (:meth:`RandomProfile.sample`, as :func:`random_road_inputs`:
+    the chunks are its inputs bit for bit; about 100 bytes a grid point of the period while
+    the chunks are read). A longer one is evaluated with :meth:`RandomProfile.sample_block` in
     aligned blocks of ``RANDOM_BLOCK_POINTS`` grid points, each grid point once; the rear
     wheels read the same evaluated numbers as the front ones, so ``rear[i] == front[i - d]``
     holds bit for bit here too. Those samples equal the in-memory ones to round-off (about
@@ -387,30 +390,44 @@ def iter_random_road_inputs(
     )
     bounds = _chunk_bounds(n_t, chunk_samples)
     desc = _random_description(profile, v, layout.wheelbase_m, exact)
-    m = len(layout.input_names)
-    arena = OutputArena(n_t * (1 + 2 * m) + 64)
     dmax = max((off for _, off in wheel), default=0)
     if profile.n_points <= RANDOM_WHOLE_MAX_POINTS and n_t + dmax <= profile.n_points:
         yield from _whole_period_chunks(profile, v, wheel, bounds, OutputArena(n_t + 64),
                                         layout, desc, dt_s, n_t)  # fmt: skip
         return
+    m = len(layout.input_names)
+    arena = OutputArena(n_t * (1 + 2 * m) + 64)
     if profile.n_points <= RANDOM_WHOLE_MAX_POINTS:
-        whole = dict(zip(groups, _sample_groups(profile, list(groups)), strict=True))
-        for k0, k1 in bounds:
-            disp = arena.empty((k1 - k0, m))
-            vel = arena.empty((k1 - k0, m))
-            for p, (key, off) in enumerate(wheel):
-                h, dh = whole[key]
-                if off + k1 <= profile.n_points:  # the same numbers as the index modulo N
-                    idx = slice(off + k0, off + k1)
-                else:
-                    idx = (np.arange(k0, k1) + off) % profile.n_points
-                disp[:, p] = h[idx]
-                np.multiply(dh[idx], v, out=vel[:, p])
-            yield generated_inputs(arena.arange_times(k0, k1, dt_s), disp, vel,
-                                   layout.input_names, desc, dt_s)  # fmt: skip
+        yield from _wrapped_period_chunks(profile, v, groups, wheel, bounds, arena, layout,
+                                          desc, dt_s)  # fmt: skip
         return
-    keys = list(groups)
+    yield from _block_chunks(profile, v, groups, wheel, bounds, arena, layout, desc, dt_s)
+
+
+def _wrapped_period_chunks(profile, v, groups, wheel, bounds, arena, layout, desc, dt_s):
+    """The chunks of a ride longer than its (whole-evaluated) period: each group's period
+    held (:func:`_sample_groups`) and indexed modulo its length."""
+    m, N = len(layout.input_names), profile.n_points
+    whole = dict(zip(groups, _sample_groups(profile, list(groups)), strict=True))
+    for k0, k1 in bounds:
+        disp = arena.empty((k1 - k0, m))
+        vel = arena.empty((k1 - k0, m))
+        for p, (key, off) in enumerate(wheel):
+            h, dh = whole[key]
+            if off + k1 <= N:  # the same numbers as the index modulo N
+                idx = slice(off + k0, off + k1)
+            else:
+                idx = (np.arange(k0, k1) + off) % N
+            disp[:, p] = h[idx]
+            np.multiply(dh[idx], v, out=vel[:, p])
+        yield generated_inputs(arena.arange_times(k0, k1, dt_s), disp, vel,
+                               layout.input_names, desc, dt_s)  # fmt: skip
+
+
+def _block_chunks(profile, v, groups, wheel, bounds, arena, layout, desc, dt_s):
+    """The chunks of a period longer than ``RANDOM_WHOLE_MAX_POINTS``: the groups' chirp-z
+    blocks (:class:`_GridBlocks`), every grid point evaluated once for all wheels."""
+    m, keys = len(layout.input_names), list(groups)
     envs = {r: enveloped_profile(profile, r) for r in {k[2] for k in keys}}
     sampler = MultiBlockSampler([(envs[k[2]], k[0], k[1]) for k in keys])
     K = int(profile.band_spectra.shape[1])

@@ -1,0 +1,160 @@
+"""Long random rides (task ``long``, issue 24): the whole-period route's bound and memory.
+
+Periods of at most ``RANDOM_WHOLE_MAX_POINTS`` grid points are streamed whole (one inverse
+FFT per group, the in-memory route's numbers bit for bit: tests/test_ride_streaming.py,
+tests/excitation/test_road_inputs_margin.py); longer ones take the chirp-z blocks, equal to
+round-off (the same files, with the bound patched to 0).
+"""
+
+from __future__ import annotations
+
+import os
+import tracemalloc
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from wheelvib.errors import ParameterError
+from wheelvib.excitation import roads, wheels
+from wheelvib.excitation.road_spec import parse_road, record_cost
+from wheelvib.excitation.wheels import (
+    RANDOM_ROAD_MAX_POINTS,
+    RANDOM_WHOLE_MAX_POINTS,
+    iso8608_profile_for,
+)
+from wheelvib.limits import CLI_LIMITS, require_cost, time_route_cost
+from wheelvib.model.io import default_model
+from wheelvib.processes import available_cpus
+from wheelvib.ride import iter_road_inputs, road_inputs
+
+
+@pytest.fixture(scope="module")
+def model():
+    return default_model()
+
+
+def test_an_hour_at_walking_pace_is_evaluated_whole(model):
+    """The bound covers a 1-h ride at 1 m/s and 1 kHz (the period: the ride plus the
+    wheelbase, FFT-friendly), and stays below the largest period (a ride longer than its
+    period, which repeats, takes the blocks; it would hold the whole capped period)."""
+    prof = iso8608_profile_for(model, "B", 1.0, 3600.0, 1e-3, 1, None, 2.0, (0.5, 80.0),
+                               "isotropic")  # fmt: skip
+    assert 3_600_000 < prof.n_points <= RANDOM_WHOLE_MAX_POINTS < RANDOM_ROAD_MAX_POINTS
+
+
+def test_whole_route_estimate_bounds_its_traced_peak(model):
+    """The streamed whole period's memory (the inputs' columns of the period, the spectra
+    work array, the line spectra) as :func:`record_cost` estimates it, before anything is
+    allocated: the traced peak of the generator under the estimate, and not far under it
+    (an estimate that forgot the period's columns, 64 bytes a point, would fail)."""
+    spec = parse_road("iso8608:B")
+    T = 120.0
+    cost = record_cost(model, spec, 1.0, T, 1e-3, summary_only=True)
+    # the road's part: the estimate less the streamed chunk's (one chunk of every series)
+    chunk = time_route_cost(120_001, len(model.bodies), len(model.inputs), streamed=True)
+    road = cost.memory_bytes - chunk.memory_bytes
+    tracemalloc.start()
+    chunks = iter_road_inputs(model, spec, 1.0, T, 1e-3, 1, 16384)
+    n = sum(c.n_samples for c in chunks)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert n == 120_001
+    N = chunks.profile.n_points
+    # traced 94 bytes a point of the period, the estimate 129 (it adds pocketfft's own
+    # buffer and plan, 36 bytes a point, which tracemalloc does not see)
+    assert 80 * N < peak < road < 1.5 * peak
+    assert road > 125 * N
+
+
+def test_whole_route_estimate_refuses_before_allocating(model):
+    """A streamed ride of a period just under the bound is estimated on the whole route
+    (about 100 bytes a point: the split transforms), one just over it on the blocks; both
+    within the command line's budget. A budget of less is refused with the estimate,
+    before any allocation (``require_cost`` is called on the estimate only)."""
+    spec = parse_road("iso8608:B")
+    under = record_cost(model, spec, 1.0, 0.99 * RANDOM_WHOLE_MAX_POINTS * 1e-3, 1e-3,
+                        summary_only=True)  # fmt: skip
+    over = record_cost(model, spec, 1.0, 1.01 * RANDOM_WHOLE_MAX_POINTS * 1e-3, 1e-3,
+                       summary_only=True)  # fmt: skip
+    assert under.memory_bytes > 90.0 * 0.99 * RANDOM_WHOLE_MAX_POINTS
+    assert over.memory_bytes < 0.5 * under.memory_bytes
+    require_cost(under, CLI_LIMITS, what="a 70-min ride")
+    small = replace(CLI_LIMITS, max_memory_bytes=int(0.9 * under.memory_bytes))
+    with pytest.raises(ParameterError, match="memory"):
+        require_cost(under, small, what="a 70-min ride")
+
+
+def test_the_blocks_above_the_bound_agree_with_the_whole_period(model, monkeypatch):
+    """The same ride through both routes: equal to round-off (max |difference| measured at
+    5e-15 of the r.m.s. height at 10 and 35 min; 1e-13 allowed), so moving the bound
+    changes a ride's numbers by round-off only."""
+    spec = parse_road("iso8608:B")
+
+    def cat(bound):
+        monkeypatch.setattr(wheels, "RANDOM_WHOLE_MAX_POINTS", bound)
+        parts = list(iter_road_inputs(model, spec, 1.0, 6.0, 1e-3, 2, 2000))
+        return (np.concatenate([c.displacement_m for c in parts]),
+                np.concatenate([c.velocity_m_s for c in parts]))  # fmt: skip
+
+    (d_whole, v_whole), (d_blk, v_blk) = cat(RANDOM_WHOLE_MAX_POINTS), cat(0)
+    for a, b in ((d_whole, d_blk), (v_whole, v_blk)):
+        rms = np.sqrt(np.mean(a**2, axis=0))
+        assert not np.array_equal(a, b)  # two algorithms
+        assert np.max(np.abs(a - b) / rms) < 1e-13
+
+
+def test_fft_threads_are_bounded_by_the_cpus_this_process_may_use():
+    """``roads._workers`` takes the one CPU count (``processes.available_cpus``: the
+    affinity mask on Linux) and never asks for fewer than one thread."""
+    cpus = available_cpus()
+    assert cpus == len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else cpus
+    assert roads._workers(10_000) == cpus
+    assert roads._workers(0) == roads._workers(-3) == 1
+    assert roads._workers(None) == min(roads.FFT_WORKERS, cpus)
+
+
+def test_split_factor_keeps_every_line_below_the_sub_nyquist():
+    """D divides N, at most 6, and the band's last line stays below (N / D) // 2; periods
+    of at most SPLIT_MIN_POINTS keep one transform (main's numbers, bit for bit)."""
+    big = roads.SPLIT_MIN_POINTS * 3 * 5 * 4  # divisible by 2, 3, 4, 5 and 6
+    assert roads._split_factor(roads.SPLIT_MIN_POINTS, 10) == 1
+    assert roads._split_factor(big, int(0.08 * big)) == 6
+    assert roads._split_factor(big, int(0.09 * big)) == 5  # 6 would alias
+    assert roads._split_factor(big, int(0.26 * big)) == 1  # the band too wide to split
+    assert roads._split_factor(big + 1, 10) in (1, 2, 3, 4, 5, 6)
+    for N in (big + 1, 3_645_000, 2_109_375, 1_310_720):
+        D = roads._split_factor(N, int(0.08 * N))
+        assert N % D == 0 and int(0.08 * N) <= (N // D) // 2
+
+
+@pytest.mark.parametrize("shift", [0.0, 0.37e-3])
+def test_split_transform_is_the_series_to_round_off(monkeypatch, shift):
+    """The D interleaved transforms give the one transform's samples to round-off (5e-16 of
+    the largest value measured; 1e-14 allowed) for both tracks, heights and slopes, and a
+    Fourier-shifted request (the lines above the band, zero, are left out)."""
+    prof = roads.generate_profile(1e-4, 60.0, 2e-3, seed=6, band_cycles_per_m=(0.5, 40.0))
+    N = prof.n_points
+    reqs = [(prof, shift, 0), (prof, shift, 1)]
+    monkeypatch.setattr(roads, "SPLIT_MIN_POINTS", 0)
+    top = prof.k_first + prof.band_spectra.shape[1]
+    assert roads._split_factor(N, top) > 1
+    split = [np.full((2, N), np.nan) for _ in reqs]
+    roads.sample_many_into(reqs, split, workers=1)
+    for (p, s, track), got in zip(reqs, split, strict=True):
+        h, dh = p.sample(s, track)
+        assert np.max(np.abs(got[0] - h)) < 1e-14 * np.max(np.abs(h))
+        assert np.max(np.abs(got[1] - dh)) < 1e-14 * np.max(np.abs(dh))
+
+
+def test_split_route_chunks_are_the_in_memory_inputs_bit_for_bit(model, monkeypatch):
+    """Both routes transform the period through ``sample_many_into``: with the split on,
+    the chunks are still the in-memory inputs bit for bit."""
+    monkeypatch.setattr(roads, "SPLIT_MIN_POINTS", 0)
+    spec = parse_road("iso8608:C")
+    ref, prof = road_inputs(model, spec, 1.0, 8.0, 1e-3, seed=4)
+    top = prof.k_first + prof.band_spectra.shape[1]
+    assert roads._split_factor(prof.n_points, top) > 1
+    parts = list(iter_road_inputs(model, spec, 1.0, 8.0, 1e-3, 4, 3000))
+    assert np.array_equal(np.concatenate([c.displacement_m for c in parts]), ref.displacement_m)
+    assert np.array_equal(np.concatenate([c.velocity_m_s for c in parts]), ref.velocity_m_s)
