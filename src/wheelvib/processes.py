@@ -164,7 +164,7 @@ def available_cpus() -> int:
     """CPUs this process may run on (its affinity mask on Linux, else ``os.cpu_count()``),
     at least 1: the one count of threads a computation may use (the random road's
     transforms, ``excitation.roads._workers``; a streamed ride's overlap,
-    ``analysis.streaming.default_overlap``, computes the same)."""
+    ``analysis.streaming.default_overlap``)."""
     try:
         return max(1, len(os.sched_getaffinity(0)))
     except (AttributeError, OSError):  # not on Linux

@@ -50,6 +50,7 @@ from wheelvib.excitation.base import DEFAULT_CHUNK_SAMPLES, WheelInputs, split_i
 from wheelvib.excitation.sines import sine_chunks
 from wheelvib.model.assembly import SystemMatrices
 from wheelvib.model.topology import Model
+from wheelvib.processes import available_cpus
 
 __all__ = [
     "Background",
@@ -90,11 +91,7 @@ def default_overlap() -> bool:
         return env not in ("0", "off", "false", "no")
     if multiprocessing.parent_process() is not None:
         return False
-    try:
-        cpus = len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):  # not on Linux
-        cpus = os.cpu_count() or 1
-    return cpus >= 2 and cpu_quota() >= 2.0
+    return available_cpus() >= 2 and cpu_quota() >= 2.0
 
 
 def cpu_quota() -> float:
