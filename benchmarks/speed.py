@@ -380,6 +380,9 @@ def bench_batch_time(quick: bool) -> dict:
         "bodies": {"layout": "bodies"},
         "two_bodies": {"bodies": ["seat", "head"]},
         "lanes_two_bodies": {"layout": "lanes", "bodies": ["seat", "head"]},
+        # what `wheelvib sweep --output seat_a_w --output head_a_w` runs: two bodies
+        # weighted, no unweighted statistics (design.sweep._batch_time_outputs)
+        "sweep_kernel": {"bodies": ["seat", "head"], "unweighted_bodies": []},
     }
     for kw in variants.values():  # compile / cache load
         batch_time.batch_ride_metrics(stack, chunks[:1], x0="static", **kw)
@@ -529,8 +532,15 @@ def report_lines(results: dict) -> list[str]:
                 f"{sp['kernel_wall_one'] / sp['kernel_wall_all']:.2f}x"
             )
         per = b["us_per_configuration_step"]
+        sweep = lay.get("sweep_kernel")
+        tail = (
+            f"; the sweep's kernel (two bodies weighted, no unweighted statistics) {sweep:.3f} "
+            f"{'ok' if sweep <= BATCH_FLOOR_US else 'no'}"
+            if sweep is not None
+            else ""
+        )
         lines.append(
             f"  floor (issue 24): batch <= {BATCH_FLOOR_US} us per configuration-step: "
-            f"{per:.3f} {'ok' if per <= BATCH_FLOOR_US else 'no'}"
+            f"13 bodies {per:.3f} {'ok' if per <= BATCH_FLOOR_US else 'no'}{tail}"
         )
     return lines
