@@ -97,3 +97,31 @@ def test_batched_rows_do_not_depend_on_the_rows_stepped_with_them(paper_model, l
         np.testing.assert_array_equal(alone[0], together[i])
     both_zero = evaluate_chunk(toml, names, rows[:1].repeat(2, axis=0), OUTPUTS, ctx)
     np.testing.assert_array_equal(both_zero[0], together[0])
+
+
+def test_batched_rows_ride_at_their_own_time_step(paper_model):
+    """Over a road with edges and no given step, each ride's step follows its model's
+    highest natural frequency; rows that change it (a stiffer k8) are stepped at their own
+    step, one kernel call per step (found by the review: every row rode the first row's
+    step, and a resumed sweep's rows differed from a whole run's by 5e-4)."""
+    from wheelvib.analysis.timestep import ride_time_step
+    from wheelvib.excitation.road_spec import parse_road
+    from wheelvib.model import assemble
+
+    names = ["k8.stiffness_n_per_m"]
+    rows = np.array([[183200.0], [3000000.0]])
+    ctx = OutputContext(ride=TimeRideSpec(ROAD, 1.0, 1.0))
+    toml = model_to_toml(paper_model)
+    steps = [
+        ride_time_step(None, parse_road(ROAD), 1.0, system=assemble(
+            paper_model.with_parameters({names[0]: float(r[0])}))).dt_s
+        for r in rows
+    ]  # fmt: skip
+    assert steps[0] != steps[1]  # the case: two steps in one call
+    together = evaluate_chunk(toml, names, rows, OUTPUTS, ctx)
+    for i in range(2):
+        alone = evaluate_chunk(toml, names, rows[i : i + 1], OUTPUTS, ctx)
+        np.testing.assert_array_equal(alone[0], together[i])
+        m = paper_model.with_parameters({names[0]: float(rows[i, 0])})
+        r = ride(m, ROAD, 1.0, 1.0, seed=1, summary_only=True)
+        assert together[i, 0] == pytest.approx(r.bodies["seat"].a_w_m_s2, rel=1e-6)

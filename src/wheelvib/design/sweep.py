@@ -53,6 +53,7 @@ from wheelvib.analysis.batch_time import batch_ride_metrics
 from wheelvib.analysis.contact import uses_contact
 from wheelvib.analysis.fast import NUMBA_AVAILABLE
 from wheelvib.analysis.harmonic import frequency_grid
+from wheelvib.analysis.timestep import ride_time_step
 from wheelvib.design.occupant import find_cushion_link
 from wheelvib.design.optimize import (
     OutputContext,
@@ -396,6 +397,25 @@ def row_systems(
     return out if same and first.body_names == bodies else None
 
 
+def _time_step_groups(ctx, systems: Sequence[SystemMatrices]) -> list[np.ndarray]:
+    """The rows' indices grouped by the time step of their own ride (in order of the step).
+
+    Over a road with vertical edges and no given step, a ride's step follows its model's
+    highest natural frequency (:func:`wheelvib.analysis.timestep.ride_time_step`), so rows
+    that sweep masses or stiffnesses may ride at different steps; each group is stepped in
+    one kernel call over its own road inputs (before, every row rode the first row's step:
+    a row's numbers then depended on which row came first in its call; found by the
+    review)."""
+    spec = parse_road(ctx.ride.road)
+    everyone = [np.arange(len(systems))]
+    if ctx.ride.dt_s is not None or not spec.is_event:
+        return everyone
+    steps = np.array(
+        [ride_time_step(None, spec, ctx.ride.speed_m_s, None, system=s).dt_s for s in systems]
+    )
+    return [np.flatnonzero(steps == d) for d in np.unique(steps)]
+
+
 def _batch_time_outputs(
     models: Sequence[Model],
     outputs: Sequence[str],
@@ -524,9 +544,18 @@ def evaluate_chunk(
     if rows.shape[0] and _batchable(model, names, ctx):
         # the rows' matrices at once (no Model per row) when the ride's outputs are all
         systems = row_systems(model, names, rows) if _ride_outputs_only(outputs, model) else None
-        if systems is not None:
-            return _batch_time_outputs([row_model(rows[0])], outputs, ctx, systems)
-        return _batch_time_outputs([row_model(r) for r in rows], outputs, ctx)
+        models = None if systems is not None else [row_model(r) for r in rows]
+        held = systems if systems is not None else [assemble(m) for m in models]
+        res = np.empty((rows.shape[0], len(outputs)))
+        for idx in _time_step_groups(ctx, held):  # one kernel call per time step
+            if systems is not None:
+                part = _batch_time_outputs(
+                    [row_model(rows[idx[0]])], outputs, ctx, [systems[i] for i in idx]
+                )
+            else:
+                part = _batch_time_outputs([models[i] for i in idx], outputs, ctx)
+            res[idx] = part
+        return res
     models = [row_model(row) for row in rows]
     res = np.empty((rows.shape[0], len(outputs)))
     for i, m in enumerate(models):
