@@ -874,7 +874,10 @@ def record_cost(
             spectrum = 2 * 16.0 * lines / max(points, 1)
             extra_points = points
             if points > SPLIT_MIN_POINTS:
-                per_point = 2 * m * 8.0 + 8.0 + 10 * spectrum
+                # (with a margin found by the review: at coarser steps the split has fewer
+                # sub-transforms (D = 2 at 2.5 ms: 8 x 6 / D bytes of work) and more wheel
+                # groups hold more spectra; traced up to 138 against 134 before)
+                per_point = 2 * m * 8.0 + 24.0 + 12 * spectrum
             else:
                 per_point = 2 * m * 8.0 + 16.0 + 36.0 + 5 * spectrum
         else:
