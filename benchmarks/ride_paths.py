@@ -236,7 +236,8 @@ def floor_lines(res: dict) -> list[str]:
         ok2 = "ok" if others and max(others) <= OTHER_OVER_SUMMARY else "no"
         label = "wall" if key == "us_per_step" else "cpu "
         out.append(
-            f"  floor ({label}): summary-only ride <= {SUMMARY_FLOOR_US} us/step on every road: "
+            f"  floor ({label}): summary-only ride (2-min rides; the long rides are judged by "
+            f"the 100x floor) <= {SUMMARY_FLOOR_US} us/step on every road: "
             f"worst {worst:.3f} {ok}; contact, spectra <= {OTHER_OVER_SUMMARY}x the sine "
             f"summary: worst {max(others) if others else float('nan'):.2f}x {ok2}"
         )
