@@ -1,7 +1,8 @@
 """Long random rides (task ``long``, issue 24): the whole-period route's bound and memory.
 
 Periods of at most ``RANDOM_WHOLE_MAX_POINTS`` grid points are streamed whole (one inverse
-FFT per group, the in-memory route's numbers bit for bit: tests/test_ride_streaming.py,
+FFT per group, or above ``SPLIT_MIN_POINTS`` D interleaved ones; the in-memory route's
+numbers bit for bit: tests/test_ride_streaming.py,
 tests/excitation/test_road_inputs_margin.py); longer ones take the chirp-z blocks, equal to
 round-off (the same files, with the bound patched to 0).
 """
@@ -158,3 +159,28 @@ def test_split_route_chunks_are_the_in_memory_inputs_bit_for_bit(model, monkeypa
     parts = list(iter_road_inputs(model, spec, 1.0, 8.0, 1e-3, 4, 3000))
     assert np.array_equal(np.concatenate([c.displacement_m for c in parts]), ref.displacement_m)
     assert np.array_equal(np.concatenate([c.velocity_m_s for c in parts]), ref.velocity_m_s)
+
+
+@pytest.mark.parametrize("dt", [1e-3, 2.5e-3])
+def test_split_route_estimate_bounds_its_traced_peak(model, monkeypatch, dt):
+    """The split transforms' estimate (periods above SPLIT_MIN_POINTS, forced here on a
+    2-min ride by setting the bound to 0 in both modules that read it) bounds the traced
+    peak, at 1 ms (D = 6 sub-transforms) and at 2.5 ms (D = 2: more work a point; the
+    review found the first estimate 3 % under its trace there)."""
+    from wheelvib.excitation import road_spec, roads
+
+    monkeypatch.setattr(roads, "SPLIT_MIN_POINTS", 0)
+    monkeypatch.setattr(road_spec, "SPLIT_MIN_POINTS", 0)
+    spec = parse_road("iso8608:B")
+    T = 120.0
+    n_t = int(round(T / dt)) + 1
+    cost = record_cost(model, spec, 1.0, T, dt, summary_only=True)
+    chunk = time_route_cost(n_t, len(model.bodies), len(model.inputs), streamed=True)
+    road = cost.memory_bytes - chunk.memory_bytes
+    tracemalloc.start()
+    chunks = iter_road_inputs(model, spec, 1.0, T, dt, 1, 16384)
+    n = sum(c.n_samples for c in chunks)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert n == n_t
+    assert peak < road < 2.0 * peak
