@@ -25,12 +25,10 @@ ROAD = "joints:width=0.02,spacing=0.3"
 ISO = ("a_w_m_s2", "vdv_m_s1_75", "mtvv_m_s2", "crest_factor", "peak_m_s2")
 
 
-@pytest.fixture(scope="module")
-def varied(paper_model):
-    """Ten configurations varying four links and two masses (rank-6 changes)."""
-    rng = np.random.default_rng(3)
-    B = 10
-    values = {
+def _draws(paper_model, B: int, seed: int) -> dict:
+    """B random configurations varying four links and two masses (rank-6 changes)."""
+    rng = np.random.default_rng(seed)
+    return {
         "k7.stiffness_n_per_m": rng.uniform(1.5e4, 8e4, B),
         "k7.damping_n_s_per_m": rng.uniform(100.0, 1500.0, B),
         "k1.stiffness_n_per_m": paper_model.get_parameter("k1.stiffness_n_per_m")
@@ -40,6 +38,12 @@ def varied(paper_model):
         "head.mass_kg": rng.uniform(4.0, 7.0, B),
         "pelvis.mass_kg": rng.uniform(20.0, 35.0, B),
     }
+
+
+@pytest.fixture(scope="module")
+def varied(paper_model):
+    """Ten configurations varying four links and two masses (rank-6 changes)."""
+    values = _draws(paper_model, 10, 3)
     return batch.stack_systems(paper_model, values), values
 
 
@@ -272,16 +276,7 @@ def test_highest_mode_of_the_time_step_check(varied):
 @pytest.fixture(scope="module")
 def wide(paper_model):
     """70 configurations: two blocks of SPARSE_LANES, the second padded (58 copies)."""
-    rng = np.random.default_rng(11)
-    B = 70
-    values = {
-        "k7.stiffness_n_per_m": rng.uniform(1.5e4, 8e4, B),
-        "k7.damping_n_s_per_m": rng.uniform(100.0, 1500.0, B),
-        "head.mass_kg": rng.uniform(4.0, 7.0, B),
-        "k11.damping_n_s_per_m": paper_model.get_parameter("k11.damping_n_s_per_m")
-        * rng.uniform(0.5, 2.0, B),
-    }
-    return batch.stack_systems(paper_model, values)
+    return batch.stack_systems(paper_model, _draws(paper_model, 70, 11))
 
 
 @pytest.mark.parametrize("method", ["average", "hht", "linear"])
