@@ -90,6 +90,7 @@ from wheelvib.excitation.road_spec import (
 from wheelvib.excitation.roads import RandomProfile
 from wheelvib.excitation.wheels import (
     DEFAULT_BAND_HZ,
+    RANDOM_WHOLE_BUDGET_POINTS,
     WheelLayout,
     check_band,
     check_duration,
@@ -457,6 +458,10 @@ class RidePlan:
         one call (:func:`wheelvib.analysis.prepared.prepare_model`).
     ride_duration : float or None
         The time route's resolved duration (:attr:`duration_s` or the road's default).
+    random_whole_max_points : int or None
+        A streamed random road's whole-period bound when its whole period would exceed the
+        ride's memory budget (``RANDOM_WHOLE_BUDGET_POINTS``: longer periods take the
+        chirp-z blocks); None: the default bound.
 
     The stages below the plan are handed ``system``, ``layout`` and ``elements`` (optional
     keywords of the functions they call), so a ride assembles its model once, lays out its
@@ -482,6 +487,7 @@ class RidePlan:
     elements: ContactElements | None = None
     parts: PreparedModel | None = None
     ride_duration: float | None = None
+    random_whole_max_points: int | None = None
     _inputs: _InputCache = field(default_factory=_InputCache, compare=False, repr=False)
 
     @property
@@ -550,7 +556,8 @@ class RidePlan:
         def build() -> RoadChunks:
             return iter_road_inputs(m, self.spec, self.speed_m_s, self.duration_s, self.dt_s,
                                     o.seed, o.chunk_samples, o.coherence, o.band_hz,
-                                    layout=self.layout)  # fmt: skip
+                                    layout=self.layout,
+                                    whole_max_points=self.random_whole_max_points)  # fmt: skip
 
         T = self.ride_duration
         if T is None:
@@ -695,6 +702,16 @@ def _check_time(model, spec, speed_m_s, duration_s, dt_s, weighting, band_hz, su
     base = ride_time_base(model, spec, speed_m_s, duration_s, dt_s, weighting=weighting,
                           band_hz=band_hz, summary_only=summary_only,
                           chunk_samples=chunk_samples, system=system, layout=layout)  # fmt: skip
+    whole = None
+    if summary_only and spec.kind == "iso8608" and not _within(base.cost, limits):
+        # a random road's whole period beyond the budget: the chirp-z blocks instead
+        # (memory bounded by the block, as before task `long`; equal to round-off)
+        blocks = ride_time_base(model, spec, speed_m_s, duration_s, dt_s,
+                                weighting=weighting, band_hz=band_hz, summary_only=True,
+                                chunk_samples=chunk_samples, system=system, layout=layout,
+                                whole_max_points=RANDOM_WHOLE_BUDGET_POINTS)  # fmt: skip
+        if blocks.cost.memory_bytes < base.cost.memory_bytes:
+            base, whole = blocks, RANDOM_WHOLE_BUDGET_POINTS
     require_cost(
         base.cost,
         limits,
@@ -702,7 +719,17 @@ def _check_time(model, spec, speed_m_s, duration_s, dt_s, weighting, band_hz, su
         hint=_budget_hint(summary_only, limits),
     )
     return RidePlan(spec, speed_m_s, duration_s, base.dt_s, base.cost, base.notes,
-                    base.time_step, ride_duration=base.duration_s)  # fmt: skip
+                    base.time_step, ride_duration=base.duration_s,
+                    random_whole_max_points=whole)  # fmt: skip
+
+
+def _within(cost: Cost, limits: Limits | None) -> bool:
+    """Whether ``cost`` passes :func:`wheelvib.limits.require_cost` with ``limits``."""
+    try:
+        require_cost(cost, limits, what="")
+    except ParameterError:
+        return False
+    return True
 
 
 def check_options(

@@ -184,3 +184,37 @@ def test_split_route_estimate_bounds_its_traced_peak(model, monkeypatch, dt):
     tracemalloc.stop()
     assert n == n_t
     assert peak < road < 2.0 * peak
+
+
+def test_a_ride_whose_whole_period_exceeds_its_budget_takes_the_blocks(model):
+    """A streamed random ride whose whole period would exceed the ride's memory budget (the
+    web server's 256 MiB refused rides of 44.5-70 min that the chirp-z blocks had run in
+    bounded memory; found by the review) takes the blocks instead of being refused: the
+    plan says so, its estimate fits, and its numbers equal the whole route's to round-off.
+    With no room even for the blocks the ride is still refused before allocating."""
+    from dataclasses import replace as dc_replace
+
+    from wheelvib.excitation.wheels import RANDOM_WHOLE_BUDGET_POINTS
+    from wheelvib.limits import DEFAULT_LIMITS
+    from wheelvib.ride import plan_ride, ride
+
+    spec = parse_road("iso8608:B")
+    T = 600.0  # 600,000 grid points at 1 m/s and 1 kHz: above 2^19
+    whole = record_cost(model, spec, 1.0, T, 1e-3, summary_only=True)
+    blocks = record_cost(model, spec, 1.0, T, 1e-3, summary_only=True,
+                         whole_max_points=RANDOM_WHOLE_BUDGET_POINTS)  # fmt: skip
+    assert blocks.memory_bytes < whole.memory_bytes
+    budget = (blocks.memory_bytes + whole.memory_bytes) // 2
+    tight = dc_replace(DEFAULT_LIMITS, max_memory_bytes=int(budget))
+    kw = dict(route="time", summary_only=True, seed=3)
+    assert plan_ride(model, "iso8608:B", 1.0, T, **kw).random_whole_max_points is None
+    plan = plan_ride(model, "iso8608:B", 1.0, T, limits=tight, **kw)
+    assert plan.random_whole_max_points == RANDOM_WHOLE_BUDGET_POINTS
+    assert plan.cost.memory_bytes <= budget
+    a = ride(model, "iso8608:B", 1.0, T, limits=tight, **kw)
+    b = ride(model, "iso8608:B", 1.0, T, **kw)
+    for body in ("seat", "head"):
+        assert a.bodies[body].a_w_m_s2 == pytest.approx(b.bodies[body].a_w_m_s2, rel=1e-12)
+    none = dc_replace(DEFAULT_LIMITS, max_memory_bytes=int(blocks.memory_bytes // 2))
+    with pytest.raises(ParameterError, match="memory"):
+        plan_ride(model, "iso8608:B", 1.0, T, limits=none, **kw)

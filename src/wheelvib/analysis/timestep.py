@@ -506,6 +506,7 @@ def ride_time_base(
     chunk_samples: int = DEFAULT_CHUNK_SAMPLES,
     system: SystemMatrices | None = None,
     layout: WheelLayout | None = None,
+    whole_max_points: int | None = None,
 ) -> RideTimeBase:
     """The step, duration and cost of a time-route ride, checked against the sample rate the
     weighting needs (ISO 8041 tolerances, :func:`wheelvib.comfort.weighting.
@@ -526,6 +527,8 @@ def ride_time_base(
         The streamed route and its chunk (for the cost).
     system, layout : optional
         ``assemble(model)`` and ``wheel_layout(model)``, if the caller holds them.
+    whole_max_points : int, optional
+        A random road's whole-period bound (:func:`wheelvib.excitation.road_spec.record_cost`).
 
     Raises
     ------
@@ -553,7 +556,8 @@ def ride_time_base(
     if spec.kind == "iso8608":
         check_band(band_hz, dt)
     T, cost = time_route_record(model, spec, speed_m_s, duration_s, dt, layout=layout,
-                                summary_only=summary_only, chunk_samples=chunk_samples)  # fmt: skip
+                                summary_only=summary_only, chunk_samples=chunk_samples,
+                                whole_max_points=whole_max_points)  # fmt: skip
     if spec.kind == "iso8608":
         note = _repeat_note(layout, speed_m_s, T, dt)
         if note:

@@ -620,14 +620,16 @@ def iter_road_inputs(
     band_hz=DEFAULT_BAND_HZ,
     *,
     layout: WheelLayout | None = None,
+    whole_max_points: int | None = None,
 ) -> RoadChunks:
     """:func:`road_inputs` as an iterator of consecutive chunks of ``chunk_samples`` samples
     (see :func:`_iter_road_only_inputs`), the model's unevenness added chunk by chunk
-    (``layout`` as for :func:`road_inputs`)."""
+    (``layout`` as for :func:`road_inputs`; ``whole_max_points``: a random road's
+    whole-period bound, as for :func:`wheelvib.excitation.wheels.iter_random_road_inputs`)."""
     _check_dt(dt_s)
     road = _iter_road_only_inputs(
         model, spec_or_road, speed_m_s, duration_s, dt_s, seed, chunk_samples, coherence,
-        band_hz, layout,
+        band_hz, layout, whole_max_points,
     )  # fmt: skip
     u = model.unevenness
     if u is None:
@@ -638,8 +640,9 @@ def iter_road_inputs(
         u.waviness, band_hz, u.coherence, layout=layout,
     )  # fmt: skip
     floor = iter_random_road_inputs(
-        model, profile, speed_m_s, duration, dt_s, chunk_samples, layout=layout
-    )
+        model, profile, speed_m_s, duration, dt_s, chunk_samples, layout=layout,
+        whole_max_points=whole_max_points,
+    )  # fmt: skip
     chunks = (
         superpose_inputs(a, b, _with_unevenness(a.description, u))
         for a, b in zip(road, floor, strict=True)
@@ -658,6 +661,7 @@ def _iter_road_only_inputs(
     coherence: str = "isotropic",
     band_hz=DEFAULT_BAND_HZ,
     layout: WheelLayout | None = None,
+    whole_max_points: int | None = None,
 ) -> RoadChunks:
     """:func:`road_inputs` as an iterator of consecutive chunks of ``chunk_samples`` samples.
 
@@ -691,8 +695,9 @@ def _iter_road_only_inputs(
             layout=layout,
         )
         chunks = iter_random_road_inputs(
-            model, profile, speed_m_s, duration_s, dt_s, chunk_samples, layout=layout
-        )
+            model, profile, speed_m_s, duration_s, dt_s, chunk_samples, layout=layout,
+            whole_max_points=whole_max_points,
+        )  # fmt: skip
         return RoadChunks(chunks, n_time_samples(duration_s, dt_s), dt_s, profile)
     if spec.is_event:
         chunks = iter_event_inputs(
@@ -804,6 +809,7 @@ def time_route_record(
     summary_only: bool = False,
     chunk_samples: int = DEFAULT_CHUNK_SAMPLES,
     layout: WheelLayout | None = None,
+    whole_max_points: int | None = None,
 ) -> tuple[float, Cost]:
     """(:func:`ride_duration_s`, :func:`record_cost`) of a time-route ride at step ``dt_s``:
     its duration and the estimate of its record, in one call.
@@ -814,10 +820,13 @@ def time_route_record(
         As for :func:`record_cost`.
     layout : WheelLayout, optional
         The model's :func:`wheel_layout`, if the caller holds it (not derived again).
+    whole_max_points : int, optional
+        A random road's whole-period bound (:func:`record_cost`).
     """
     T = ride_duration_s(model, spec, speed_m_s, duration_s, dt_s, layout=layout)
     cost = record_cost(model, spec, speed_m_s, T, dt_s, summary_only=summary_only,
-                       chunk_samples=chunk_samples, layout=layout)  # fmt: skip
+                       chunk_samples=chunk_samples, layout=layout,
+                       whole_max_points=whole_max_points)  # fmt: skip
     return T, cost
 
 
@@ -831,6 +840,7 @@ def record_cost(
     summary_only: bool = False,
     chunk_samples: int = DEFAULT_CHUNK_SAMPLES,
     layout: WheelLayout | None = None,
+    whole_max_points: int | None = None,
 ) -> Cost:
     """Estimated cost of the time route of a ride (:class:`wheelvib.limits.Cost`), before
     anything is allocated (``layout``: the model's :func:`wheel_layout`, if the caller
@@ -843,7 +853,8 @@ def record_cost(
     profile (4 arrays per track and delay group of the period, at most
     ``RANDOM_ROAD_MAX_POINTS`` points) and its line spectrum (about 80 lines per second of
     the 0.5-80 Hz band, complex, both tracks, and the chirp-z work arrays when streamed a
-    period longer than ``RANDOM_WHOLE_MAX_POINTS``; a shorter one is evaluated whole).
+    period longer than ``RANDOM_WHOLE_MAX_POINTS``, or ``whole_max_points`` if given; a
+    shorter one is evaluated whole).
     """
     n_t = n_time_samples(duration_s, dt_s)
     n, m = len(model.bodies), len(model.inputs)
@@ -857,7 +868,8 @@ def record_cost(
         lag = float((layout or wheel_layout(model)).lag_m.max(initial=0.0))
         points = min(n_t + lag / (speed_m_s * dt_s) + 1, RANDOM_ROAD_MAX_POINTS)
         lines = (DEFAULT_BAND_HZ[1] - DEFAULT_BAND_HZ[0]) * points * dt_s
-        if summary_only and points > RANDOM_WHOLE_MAX_POINTS:
+        bound = RANDOM_WHOLE_MAX_POINTS if whole_max_points is None else whole_max_points
+        if summary_only and points > bound:
             block = min(RANDOM_BLOCK_MAX_POINTS, max(2**16, lines / 2))
             extra_points, per_point = lines + block, 8 * 16.0
         elif summary_only:

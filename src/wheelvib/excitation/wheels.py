@@ -339,6 +339,11 @@ RANDOM_ROAD_MAX_POINTS = 1 << 23
 #: docs/performance.md, "Long random rides (`long`)".
 RANDOM_WHOLE_MAX_POINTS = 1 << 22
 
+#: The bound a ride takes instead when its whole period does not fit its memory budget (the
+#: bound before task ``long``): longer periods then take the chirp-z blocks, whose memory is
+#: bounded by the block (:func:`wheelvib.ride.check_ride`; docs/rides.md).
+RANDOM_WHOLE_BUDGET_POINTS = 1 << 19
+
 
 def _chunk_bounds(n: int, chunk: int):
     return chunk_ranges(n, chunk)  # lazy: any length (a 1-sample tail is merged)
@@ -353,6 +358,7 @@ def iter_random_road_inputs(
     chunk_samples: int = DEFAULT_CHUNK_SAMPLES,
     *,
     layout: WheelLayout | None = None,
+    whole_max_points: int | None = None,
 ):
     """:func:`random_road_inputs`, generated chunk by chunk in bounded memory.
 
@@ -384,20 +390,24 @@ def iter_random_road_inputs(
         shorter).
     layout : WheelLayout, optional
         The model's :func:`wheel_layout`, if the caller holds it (not derived again).
+    whole_max_points : int, optional
+        The bound of the whole-period route instead of ``RANDOM_WHOLE_MAX_POINTS`` (a ride
+        whose budget the whole period would exceed passes ``RANDOM_WHOLE_BUDGET_POINTS``).
     """
+    bound = RANDOM_WHOLE_MAX_POINTS if whole_max_points is None else int(whole_max_points)
     v, n_t, layout, exact, groups, wheel = _random_road_plan(
         model, profile, speed_m_s, duration_s, dt_s, layout
     )
     bounds = _chunk_bounds(n_t, chunk_samples)
     desc = _random_description(profile, v, layout.wheelbase_m, exact)
     dmax = max((off for _, off in wheel), default=0)
-    if profile.n_points <= RANDOM_WHOLE_MAX_POINTS and n_t + dmax <= profile.n_points:
+    if profile.n_points <= bound and n_t + dmax <= profile.n_points:
         yield from _whole_period_chunks(profile, v, wheel, bounds, OutputArena(n_t + 64),
                                         layout, desc, dt_s, n_t)  # fmt: skip
         return
     m = len(layout.input_names)
     arena = OutputArena(n_t * (1 + 2 * m) + 64)
-    if profile.n_points <= RANDOM_WHOLE_MAX_POINTS:
+    if profile.n_points <= bound:
         yield from _wrapped_period_chunks(profile, v, groups, wheel, bounds, arena, layout,
                                           desc, dt_s)  # fmt: skip
         return
