@@ -67,6 +67,7 @@ KERNEL_SOURCES = (
     "analysis/batch_time.py",
     "analysis/batch.py",
     "analysis/weigh_pass.py",
+    "analysis/simd.py",
     "analysis/spectral.py",
     "excitation/enveloping.py",
 )

@@ -207,16 +207,12 @@ def test_a_thread_clock_that_has_not_ticked_is_no_division_by_zero(paper_system,
 
 
 def test_the_pass_is_deferred_only_where_it_is_exact(paper_system, records, monkeypatch):
-    """On this machine the probe finds the compiler's multiply-add fusing (the kernels are
-    compiled for an FMA target here, and the bit-for-bit tests above pass); where it would
-    not (a target without FMA), the stream keeps the weighting in the kernel even when
-    asked, so its numbers stay the fused kernel's."""
+    """The pass and the kernel run the same explicit vector operations (module simd), so
+    the deferral is exact on every target; were it not, the stream would keep the
+    weighting in the kernel even when asked, so its numbers stay the fused kernel's."""
     from wheelvib.analysis import weigh_pass
 
-    a = np.array([1.0 + 2.0**-30])
-    b = np.array([-(1.0 + 2.0**-29)])
-    fused_here = weigh_pass._contracted_square_add(a, b)[0] == 2.0**-60
-    assert weigh_pass.deferral_is_exact() is bool(fused_here)
+    assert weigh_pass.deferral_is_exact() is True
     monkeypatch.setattr(fused, "deferral_is_exact", lambda: False)
     stream = FusedStream(paper_system, 1e-3, defer_weighting=True)
     with Background(overlap=True) as side:

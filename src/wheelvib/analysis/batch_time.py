@@ -89,6 +89,7 @@ from wheelvib.analysis.fused import (
 )
 from wheelvib.analysis.modal import as_system
 from wheelvib.analysis.newmark import NewmarkScheme, get_scheme, spectral_radius
+from wheelvib.analysis.simd import load4, maximum4, store4
 from wheelvib.analysis.step import (
     LANES,
     SPARSE_LANES,
@@ -106,6 +107,7 @@ from wheelvib.analysis.step import (
     step_coefficients,
 )
 from wheelvib.analysis.timestep import check_time_step
+from wheelvib.analysis.weigh_pass import moments4, section4, stat4
 from wheelvib.errors import InputDataError, ParameterError, TimeStepError
 from wheelvib.excitation.base import WheelInputs
 from wheelvib.jit import njit_contract, njit_inline, njit_parallel, prange, warn_fallback
@@ -151,13 +153,48 @@ _batch_compiled = njit_parallel(_batch_chunk)
 
 
 @njit_inline
-def _stat1(x_peak, x_blk2, a_peak, a_blk2, t, xi, yi):  # pragma: no cover - compiled
-    """Unweighted peak and block sum of squares of displacement ``xi`` and acceleration
-    ``yi`` at lane t (no branch: np.maximum, see the kernel)."""
-    x_peak[t] = np.maximum(x_peak[t], abs(xi))
-    x_blk2[t] += xi * xi
-    a_peak[t] = np.maximum(a_peak[t], abs(yi))
-    a_blk2[t] += yi * yi
+def _stat4(x_peak, x_blk2, a_peak, a_blk2, t, xf, out):  # pragma: no cover - compiled
+    """Unweighted peak and block sum of squares of displacement and acceleration at lanes
+    t .. t + 3 (:func:`wheelvib.analysis.weigh_pass.stat4`, the fused kernel's arithmetic)."""
+    tu = np.uint64(t)
+    xp, x2, ap, a2 = stat4(
+        load4(xf, tu), load4(out, tu), load4(x_peak, tu), load4(x_blk2, tu),
+        load4(a_peak, tu), load4(a_blk2, tu),
+    )  # fmt: skip
+    store4(x_peak, tu, xp)
+    store4(x_blk2, tu, x2)
+    store4(a_peak, tu, ap)
+    store4(a_blk2, tu, a2)
+
+
+@njit_inline
+def _weigh_lanes(wv, sos, z1, z2, ringf, pos, w_blk2, w_blk4, w_peak, w_win):  # pragma: no cover
+    """The weighting sections and a_w^2, a_w^4, peak |a_w|, the running window sum of the
+    flat lanes ``wv`` (a multiple of four), four at a time: the per-lane arithmetic of the
+    fused kernel (:func:`wheelvib.analysis.weigh_pass.section4`, ``moments4``)."""
+    for s in range(sos.shape[0]):
+        su = np.uint64(s)
+        b0, b1, b2, a1, a2 = sos[su, 0], sos[su, 1], sos[su, 2], sos[su, 4], sos[su, 5]
+        for t4 in range(wv.shape[0] // 4):
+            tu = np.uint64(4 * t4)
+            y, p, q = section4(
+                load4(wv, tu), load4(z1, (su, tu)), load4(z2, (su, tu)), b0, b1, b2, a1, a2
+            )
+            store4(z1, (su, tu), p)
+            store4(z2, (su, tu), q)
+            store4(wv, tu, y)
+    pu = np.uint64(pos)
+    for t4 in range(wv.shape[0] // 4):
+        tu = np.uint64(4 * t4)
+        b2, b4, pk, win, sq = moments4(
+            load4(wv, tu), load4(w_blk2, tu), load4(w_blk4, tu), load4(w_peak, tu),
+            load4(w_win, tu), load4(ringf, (pu, tu)),
+        )  # fmt: skip
+        store4(w_blk2, tu, b2)
+        store4(w_blk4, tu, b4)
+        store4(w_peak, tu, pk)
+        store4(w_win, tu, win)
+        store4(ringf, (pu, tu), sq)
 
 
 def _lanes_core(
@@ -250,41 +287,25 @@ def _lanes_core(
                 correct(c, xf, vf, xtf, vtf, anf)
                 finish(c, af, rf, anf)
         if k >= stat_from:
-            # np.maximum, not max: the builtin's branch lets LLVM drop the store of the
-            # unchanged peak, and the vectorised loop then stores with vmaskmovpd
-            # (microcoded on this AMD Zen 3: 20 % of the kernel with 13 bodies weighted);
-            # np.maximum is a select, stored unconditionally. Same value (an operand).
+            # explicit vector operations (module simd): a select for the maxima, stored
+            # unconditionally (the builtin max's branch had LLVM store with vmaskmovpd,
+            # microcoded on this AMD Zen 3: 20 % of the kernel with 13 bodies weighted)
             if sb.shape[0] == n:  # every body: one flat loop (the lanes of a body are few)
-                for t in range(nl):
-                    _stat1(x_peak, x_blk2, a_peak, a_blk2, t, xf[t], out[t])
+                for t4 in range(nl // 4):
+                    _stat4(x_peak, x_blk2, a_peak, a_blk2, 4 * t4, xf, out)
             else:  # the bodies with unweighted statistics (unweighted_bodies)
                 for h in range(sb.shape[0]):
                     o = sb[h] * width
-                    for q in range(width):
-                        _stat1(x_peak, x_blk2, a_peak, a_blk2, o + q, xf[o + q], out[o + q])
+                    for q4 in range(width // 4):
+                        _stat4(x_peak, x_blk2, a_peak, a_blk2, o + 4 * q4, xf, out)
             ist[I_STAT] += 1
         if nsec > 0:
             for w in range(nw):
                 o = wb[w] * width
                 for q in range(width):
                     wv[w * width + q] = out[o + q]
-            for s in range(nsec):
-                b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
-                for t in range(nwl):
-                    xc = wv[t]
-                    y = b0 * xc + z1[s, t]
-                    z1[s, t] = b1 * xc - a1 * y + z2[s, t]
-                    z2[s, t] = b2 * xc - a2 * y
-                    wv[t] = y
             pos = ist[I_POS]
-            for t in range(nwl):
-                y = wv[t]
-                sq = y * y
-                w_blk2[t] += sq
-                w_blk4[t] += sq * sq
-                w_peak[t] = np.maximum(w_peak[t], abs(y))
-                w_win[t] += sq - ringf[pos, t]
-                ringf[pos, t] = sq
+            _weigh_lanes(wv, sos, z1, z2, ringf, pos, w_blk2, w_blk4, w_peak, w_win)
             pos += 1
             if pos == m:
                 pos = 0
@@ -296,8 +317,9 @@ def _lanes_core(
             ist[I_POS] = pos
             ist[I_SEEN] += 1
             if ist[I_SEEN] >= m:
-                for t in range(nwl):
-                    w_max[t] = np.maximum(w_max[t], w_win[t])
+                for t4 in range(nwl // 4):
+                    tu = np.uint64(4 * t4)
+                    store4(w_max, tu, maximum4(load4(w_max, tu), load4(w_win, tu)))
         ist[I_BLOCK] += 1
         if (ist[I_BLOCK] & (TINY_EVERY - 1)) == 0:
             flush_tiny(xf)

@@ -95,6 +95,7 @@ from wheelvib.analysis.fast import (
 )
 from wheelvib.analysis.modal import as_system
 from wheelvib.analysis.newmark import NewmarkScheme, get_scheme
+from wheelvib.analysis.simd import load4, maximum4, store4
 from wheelvib.analysis.step import STEP_ALPHA, correct, finish, predict, solve
 from wheelvib.analysis.timestep import check_time_step
 from wheelvib.analysis.weigh_pass import (
@@ -114,10 +115,12 @@ from wheelvib.analysis.weigh_pass import (
     V_T2,
     V_T4,
     V_WIN,
-    _section1,
     deferral_is_exact,
     flush_tiny,
+    moments4,
     new_weigh_state,
+    section4,
+    stat4,
     weigh_rows,
 )
 from wheelvib.comfort.weighting import min_record_rate_hz, min_sample_rate_hz, weighting_sos
@@ -167,94 +170,98 @@ PIPE_SAMPLES = 4096
 
 
 # ----------------------------------------------------------------------------- kernels
-# The per-sample reductions, four lanes at a time (npad is a multiple of step.BLOCK = 16).
-# Each helper reads every value it needs into scalars before it writes anything, holds no
-# ``if`` (module step, "Why the step was slow": a branch in an inlined helper taking arrays
-# leaves reference counts in every step) and runs a loop of fixed length: the SLP
-# vectoriser packs the four lanes, without the runtime alias checks and scalar remainders
-# of a loop over npad. Per lane the operations and their order are those of the loops they
-# replace (bit for bit the same values).
+# The per-sample reductions, sixteen lanes a call as four vectors of four (npad is a
+# multiple of step.BLOCK = 16): the per-lane arithmetic is weigh_pass.section4, moments4 and
+# stat4 (explicit vector operations, module simd), shared with the deferred pass, which
+# therefore gives these numbers bit for bit. Each section's coefficients are read once for
+# the sixteen lanes and its four recursions are independent (docs/performance.md, "Vector
+# weighting (`vw`)"). Every index is unsigned (numba wraps a negative signed index around).
 @njit_inline
-def _moments1(y, b2, b4, pk, win, old):  # pragma: no cover - compiled
-    """a_w^2 and a_w^4 block sums, peak |a_w| and the running window sum (with the square
-    ``old`` leaving the window) after the weighted value y; also returns y^2."""
-    sq = y * y
-    return b2 + sq, b4 + sq * sq, max(pk, abs(y)), win + (sq - old), sq
+def _moments4at(y, iu, pu, ring, wb2, wb4, wpk, wwin):  # pragma: no cover - compiled
+    """:func:`~wheelvib.analysis.weigh_pass.moments4` of lanes iu .. iu + 3 at ring row pu."""
+    b2, b4, pk, win, sq = moments4(
+        y, load4(wb2, iu), load4(wb4, iu), load4(wpk, iu), load4(wwin, iu), load4(ring, (pu, iu))
+    )
+    store4(wb2, iu, b2)
+    store4(wb4, iu, b4)
+    store4(wpk, iu, pk)
+    store4(wwin, iu, win)
+    store4(ring, (pu, iu), sq)
 
 
 @njit_inline
-def _lanes4(i):  # pragma: no cover - compiled
-    """The indices i .. i + 3 as unsigned integers (i >= 0). numba wraps a negative signed
-    index around (x[-1] is the last element), which gives every lane of a group its own
-    select (a ``cmov``) and hides from LLVM that the four loads are adjacent; an unsigned
-    index has no wraparound, so the SLP vectoriser can pack the four lanes (module step,
-    ``_addpair4``, the same for the solve)."""
-    i0 = np.uint64(i)
-    return i0, i0 + np.uint64(1), i0 + np.uint64(2), i0 + np.uint64(3)
+def _weigh16(out, sos, z1, z2, ring, pos, wb2, wb4, wpk, wwin, i):  # pragma: no cover
+    """Lanes i .. i + 15 of one sample: the weighting sections (``sos`` (n_sec, 6), states
+    ``z1``, ``z2`` (n_sec, npad)) on out[i:i+16], then a_w^2, a_w^4, peak |a_w| and the
+    running window sum into ``wb2``, ``wb4``, ``wpk``, ``wwin``, the squares into
+    ring[pos] (``i``, ``pos`` >= 0)."""
+    u0 = np.uint64(i)
+    u4, u8, u12 = u0 + np.uint64(4), u0 + np.uint64(8), u0 + np.uint64(12)
+    y0, y1, y2, y3 = load4(out, u0), load4(out, u4), load4(out, u8), load4(out, u12)
+    for s in range(sos.shape[0]):
+        su = np.uint64(s)
+        b0, b1, b2, a1, a2 = sos[su, 0], sos[su, 1], sos[su, 2], sos[su, 4], sos[su, 5]
+        y0, p0, q0 = section4(y0, load4(z1, (su, u0)), load4(z2, (su, u0)), b0, b1, b2, a1, a2)
+        y1, p1, q1 = section4(y1, load4(z1, (su, u4)), load4(z2, (su, u4)), b0, b1, b2, a1, a2)
+        y2, p2, q2 = section4(y2, load4(z1, (su, u8)), load4(z2, (su, u8)), b0, b1, b2, a1, a2)
+        y3, p3, q3 = section4(y3, load4(z1, (su, u12)), load4(z2, (su, u12)), b0, b1, b2, a1, a2)
+        store4(z1, (su, u0), p0)
+        store4(z1, (su, u4), p1)
+        store4(z1, (su, u8), p2)
+        store4(z1, (su, u12), p3)
+        store4(z2, (su, u0), q0)
+        store4(z2, (su, u4), q1)
+        store4(z2, (su, u8), q2)
+        store4(z2, (su, u12), q3)
+    pu = np.uint64(pos)
+    _moments4at(y0, u0, pu, ring, wb2, wb4, wpk, wwin)
+    _moments4at(y1, u4, pu, ring, wb2, wb4, wpk, wwin)
+    _moments4at(y2, u8, pu, ring, wb2, wb4, wpk, wwin)
+    _moments4at(y3, u12, pu, ring, wb2, wb4, wpk, wwin)
 
 
 @njit_inline
 def _weigh4(out, sos, z1, z2, ring, pos, wb2, wb4, wpk, wwin, i):  # pragma: no cover
-    """Lanes i .. i + 3 of one sample: the weighting sections (``sos``, states ``z1``,
-    ``z2`` (n_sec, npad)) on out[i:i+4], then a_w^2, a_w^4, peak |a_w| and the running
-    window sum into ``wb2``, ``wb4``, ``wpk``, ``wwin``, the squares into ring[pos]
-    (``pos`` >= 0; every index unsigned: :func:`_lanes4`)."""
-    i0, i1, i2, i3 = _lanes4(i)
-    y0, y1, y2, y3 = out[i0], out[i1], out[i2], out[i3]
+    """:func:`_weigh16` of the four lanes i .. i + 3 (a remainder of npad / 16)."""
+    iu = np.uint64(i)
+    y = load4(out, iu)
     for s in range(sos.shape[0]):
         su = np.uint64(s)
         b0, b1, b2, a1, a2 = sos[su, 0], sos[su, 1], sos[su, 2], sos[su, 4], sos[su, 5]
-        p0, p1, p2, p3 = z1[su, i0], z1[su, i1], z1[su, i2], z1[su, i3]
-        q0, q1, q2, q3 = z2[su, i0], z2[su, i1], z2[su, i2], z2[su, i3]
-        y0, p0, q0 = _section1(y0, p0, q0, b0, b1, b2, a1, a2)
-        y1, p1, q1 = _section1(y1, p1, q1, b0, b1, b2, a1, a2)
-        y2, p2, q2 = _section1(y2, p2, q2, b0, b1, b2, a1, a2)
-        y3, p3, q3 = _section1(y3, p3, q3, b0, b1, b2, a1, a2)
-        z1[su, i0], z1[su, i1], z1[su, i2], z1[su, i3] = p0, p1, p2, p3
-        z2[su, i0], z2[su, i1], z2[su, i2], z2[su, i3] = q0, q1, q2, q3
-    pu = np.uint64(pos)
-    r0, r1, r2, r3 = ring[pu, i0], ring[pu, i1], ring[pu, i2], ring[pu, i3]
-    c0 = _moments1(y0, wb2[i0], wb4[i0], wpk[i0], wwin[i0], r0)
-    c1 = _moments1(y1, wb2[i1], wb4[i1], wpk[i1], wwin[i1], r1)
-    c2 = _moments1(y2, wb2[i2], wb4[i2], wpk[i2], wwin[i2], r2)
-    c3 = _moments1(y3, wb2[i3], wb4[i3], wpk[i3], wwin[i3], r3)
-    wb2[i0], wb2[i1], wb2[i2], wb2[i3] = c0[0], c1[0], c2[0], c3[0]
-    wb4[i0], wb4[i1], wb4[i2], wb4[i3] = c0[1], c1[1], c2[1], c3[1]
-    wpk[i0], wpk[i1], wpk[i2], wpk[i3] = c0[2], c1[2], c2[2], c3[2]
-    wwin[i0], wwin[i1], wwin[i2], wwin[i3] = c0[3], c1[3], c2[3], c3[3]
-    ring[pu, i0], ring[pu, i1], ring[pu, i2], ring[pu, i3] = c0[4], c1[4], c2[4], c3[4]
-
-
-@njit_inline
-def _stat1(xi, yi, xp, x2, ap, a2):  # pragma: no cover - compiled
-    """Peak |x|, sum of x^2, peak |a|, sum of a^2 after the sample (x, a) = (xi, yi)."""
-    return max(xp, abs(xi)), x2 + xi * xi, max(ap, abs(yi)), a2 + yi * yi
+        y, p, q = section4(y, load4(z1, (su, iu)), load4(z2, (su, iu)), b0, b1, b2, a1, a2)
+        store4(z1, (su, iu), p)
+        store4(z2, (su, iu), q)
+    _moments4at(y, iu, np.uint64(pos), ring, wb2, wb4, wpk, wwin)
 
 
 @njit_inline
 def _stat4(x, out, xpk, xb2, apk, ab2, i):  # pragma: no cover - compiled
-    """:func:`_stat1` of lanes i .. i + 3 into ``xpk``, ``xb2``, ``apk``, ``ab2``
-    (unsigned indices: :func:`_lanes4`)."""
-    i0, i1, i2, i3 = _lanes4(i)
-    c0 = _stat1(x[i0], out[i0], xpk[i0], xb2[i0], apk[i0], ab2[i0])
-    c1 = _stat1(x[i1], out[i1], xpk[i1], xb2[i1], apk[i1], ab2[i1])
-    c2 = _stat1(x[i2], out[i2], xpk[i2], xb2[i2], apk[i2], ab2[i2])
-    c3 = _stat1(x[i3], out[i3], xpk[i3], xb2[i3], apk[i3], ab2[i3])
-    xpk[i0], xpk[i1], xpk[i2], xpk[i3] = c0[0], c1[0], c2[0], c3[0]
-    xb2[i0], xb2[i1], xb2[i2], xb2[i3] = c0[1], c1[1], c2[1], c3[1]
-    apk[i0], apk[i1], apk[i2], apk[i3] = c0[2], c1[2], c2[2], c3[2]
-    ab2[i0], ab2[i1], ab2[i2], ab2[i3] = c0[3], c1[3], c2[3], c3[3]
+    """:func:`~wheelvib.analysis.weigh_pass.stat4` of lanes i .. i + 3."""
+    iu = np.uint64(i)
+    xp, x2, ap, a2 = stat4(
+        load4(x, iu), load4(out, iu), load4(xpk, iu), load4(xb2, iu), load4(apk, iu),
+        load4(ab2, iu),
+    )  # fmt: skip
+    store4(xpk, iu, xp)
+    store4(xb2, iu, x2)
+    store4(apk, iu, ap)
+    store4(ab2, iu, a2)
+
+
+@njit_inline
+def _stat16(x, out, xpk, xb2, apk, ab2, i):  # pragma: no cover - compiled
+    """:func:`_stat4` of lanes i .. i + 15."""
+    _stat4(x, out, xpk, xb2, apk, ab2, i)
+    _stat4(x, out, xpk, xb2, apk, ab2, i + 4)
+    _stat4(x, out, xpk, xb2, apk, ab2, i + 8)
+    _stat4(x, out, xpk, xb2, apk, ab2, i + 12)
 
 
 @njit_inline
 def _max4(wmax, wwin, i):  # pragma: no cover - compiled
-    """wmax[i:i+4] = max(wmax, wwin) lane by lane (unsigned indices: :func:`_lanes4`)."""
-    i0, i1, i2, i3 = _lanes4(i)
-    m0 = max(wmax[i0], wwin[i0])
-    m1 = max(wmax[i1], wwin[i1])
-    m2 = max(wmax[i2], wwin[i2])
-    m3 = max(wmax[i3], wwin[i3])
-    wmax[i0], wmax[i1], wmax[i2], wmax[i3] = m0, m1, m2, m3
+    """wmax[i:i+4] = np.maximum(wmax, wwin) lane by lane."""
+    iu = np.uint64(i)
+    store4(wmax, iu, maximum4(load4(wmax, iu), load4(wwin, iu)))
 
 
 def _fused_core(
@@ -302,7 +309,8 @@ def _fused_core(
     xt = np.zeros(npad)
     vt = np.zeros(npad)
     an = np.zeros(npad)
-    nq = npad // 4  # groups of four lanes (npad is a multiple of step.BLOCK = 16)
+    nq = npad // 4  # groups of four lanes (npad: a multiple of step.BLOCK = 16, or of 4)
+    nb16 = npad // 16  # blocks of sixteen
     work_f = np.zeros(ne * (2 * ne + 3))
     work_i = np.zeros(ne + 1, dtype=np.int64)
     nact = np.zeros(1, dtype=np.int64)
@@ -363,14 +371,18 @@ def _fused_core(
                 Aout[k, npad + i] = x[i]
         # ---- sample k: peak and sum of squares of x and a
         if k >= stat_from:
-            for i4 in range(nq):
+            for i16 in range(nb16):
+                _stat16(x, out, x_peak, x_blk2, a_peak, a_blk2, 16 * i16)
+            for i4 in range(4 * nb16, nq):
                 _stat4(x, out, x_peak, x_blk2, a_peak, a_blk2, 4 * i4)
             ist[I_STAT] += 1
         if nsec > 0:
             # ---- frequency weighting, direct form II transposed as scipy.signal.sosfilt,
             # ---- then a_w^2, a_w^4, peak |a_w|, running window sum of a_w^2
             pos = ist[I_POS]
-            for i4 in range(nq):
+            for i16 in range(nb16):
+                _weigh16(out, sos, z1, z2, ring, pos, w_blk2, w_blk4, w_peak, w_win, 16 * i16)
+            for i4 in range(4 * nb16, nq):
                 _weigh4(out, sos, z1, z2, ring, pos, w_blk2, w_blk4, w_peak, w_win, 4 * i4)
             pos += 1
             if pos == m:

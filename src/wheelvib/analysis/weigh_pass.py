@@ -19,9 +19,11 @@ the peaks and the window sum held in local scalars across a block:
 Per lane the operations and their order are exactly those of the per-sample loop they
 replace (sample after sample, the sections in order, the window's fresh sum every m samples
 at the same sample, the :data:`TINY` flush of the filter states and the
-:data:`FLUSH_SAMPLES` block sums at the same sample counts; the a_w^4 sum's multiply-add
-fused as the per-sample loop's compiler fuses it, :func:`fma`), so every result is bit for
-bit the fused kernel's (tests/analysis/test_fused_deferred.py). The lanes are independent,
+:data:`FLUSH_SAMPLES` block sums at the same sample counts; the arithmetic of a lane is
+:func:`section4`, :func:`moments4` and :func:`stat4`, which the fused kernel runs too:
+explicit vector operations of :mod:`wheelvib.analysis.simd`, no multiply-add left to the
+compiler), so every result is bit for bit the fused kernel's
+(tests/analysis/test_fused_deferred.py). The lanes are independent,
 so running them over time instead of sample by sample changes no value. Written first on
 branch ``wk`` (deferred weighting inside the step loop: bit for bit, not faster in one
 thread, docs/performance.md "Deferred weighting"); here the pass runs on the second core
@@ -35,12 +37,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from wheelvib.jit import NUMBA_AVAILABLE, njit_contract, njit_inline
-
-if NUMBA_AVAILABLE:  # pragma: no cover - exercised by the environment, not by a test
-    from llvmlite import ir as _llvm_ir
-    from numba.core import types as _types
-    from numba.extending import intrinsic as _intrinsic
+from wheelvib.analysis.simd import abs4, add4, fma4, maximum4, mul4, sub4
+from wheelvib.jit import njit_contract, njit_inline
 
 __all__ = [
     "DEFER",
@@ -50,7 +48,10 @@ __all__ = [
     "TINY",
     "TINY_EVERY",
     "flush_tiny",
+    "moments4",
     "new_weigh_state",
+    "section4",
+    "stat4",
     "weigh_rows",
 ]
 
@@ -82,37 +83,6 @@ N_IST = 4
 
 
 # ----------------------------------------------------------------------------- scalars
-if NUMBA_AVAILABLE:  # pragma: no cover - compiled
-
-    @_intrinsic
-    def _fma_intrinsic(typingctx, a, b, c):
-        """llvm.fma.f64: a b + c rounded once."""
-        sig = _types.float64(_types.float64, _types.float64, _types.float64)
-
-        def codegen(context, builder, signature, args):
-            d = _llvm_ir.DoubleType()
-            fn = builder.module.declare_intrinsic(
-                "llvm.fma", [d], _llvm_ir.FunctionType(d, [d, d, d])
-            )
-            return builder.call(fn, args)
-
-        return sig, codegen
-
-    @njit_inline
-    def fma(a, b, c):
-        """a b + c with one rounding, always (the "contract" flag lets LLVM fuse a
-        multiply-add only where its instruction selection sees the pattern, which
-        depends on the shape of the code around it: the a_w^4 sum, fused in the
-        per-sample loops, was not in one lane of the block loop)."""
-        return _fma_intrinsic(a, b, c)
-
-else:
-
-    def fma(a, b, c):
-        """a b + c (the interpreted fallback rounds twice)."""
-        return a * b + c
-
-
 @njit_inline
 def _tiny1(z):  # pragma: no cover - compiled
     """z, or +0.0 where |z| < TINY, without a branch: (|z| >= TINY) z + 0.0 is z itself for
@@ -150,97 +120,59 @@ def _add4(s, t):  # pragma: no cover - compiled
 
 @njit_inline
 def _max4(s, t):  # pragma: no cover - compiled
-    """Lane-wise maximum, np.maximum (a select, stored unconditionally: the builtin max is
-    a branch that leads LLVM to masked stores)."""
-    return (
-        np.maximum(s[0], t[0]),
-        np.maximum(s[1], t[1]),
-        np.maximum(s[2], t[2]),
-        np.maximum(s[3], t[3]),
-    )
+    """Lane-wise maximum, np.maximum (:func:`wheelvib.analysis.simd.maximum4`: a select)."""
+    return maximum4(s, t)
+
+
+# The per-lane arithmetic of the weighting and the reductions, written once for the fused
+# kernel (wheelvib.analysis.fused, per sample) and this pass (over time): four lanes as one
+# vector (module simd), every multiply-add an explicit fma4 and every other operation one
+# that is never contracted, so the values are those of this code on any loop structure.
+@njit_inline
+def section4(x, p, q, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
+    """One second-order section, direct form II transposed (``scipy.signal.sosfilt``'s
+    recursion), on four lanes: (y, new z1, new z2) of input x and state (p, q), 4-tuples:
+
+        y = b0 x + z1,    z1' = b1 x - a1 y + z2,    z2' = b2 x - a2 y,
+
+    as y = fma(b0, x, p), z1' = fma(-a1, y, fma(b1, x, q)), z2' = fma(-a2, y, b2 x) (the
+    terms that do not wait for y first: one multiply-add after y on each state)."""
+    y = fma4(b0, x, p)
+    return y, fma4(-a1, y, fma4(b1, x, q)), fma4(-a2, y, mul4(b2, x))
 
 
 @njit_inline
-def _stat1(xi, yi, xp, x2, ap, a2):  # pragma: no cover - compiled
-    """Peak |x|, sum of x^2, peak |a|, sum of a^2 after the sample (x, a) = (xi, yi)."""
-    return np.maximum(xp, abs(xi)), x2 + xi * xi, np.maximum(ap, abs(yi)), a2 + yi * yi
-
-
-@njit_inline
-def _section1(xc, z1, z2, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
-    """One second-order section, direct form II transposed as ``scipy.signal.sosfilt``:
-    (y, new z1, new z2) of input xc and state (z1, z2)."""
-    y = b0 * xc + z1
-    return y, b1 * xc - a1 * y + z2, b2 * xc - a2 * y
-
-
-@njit_inline
-def _section4(x, p, q, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
-    """:func:`_section1` of four lanes: (y, z1, z2) as three 4-tuples."""
-    y0, p0, q0 = _section1(x[0], p[0], q[0], b0, b1, b2, a1, a2)
-    y1, p1, q1 = _section1(x[1], p[1], q[1], b0, b1, b2, a1, a2)
-    y2, p2, q2 = _section1(x[2], p[2], q[2], b0, b1, b2, a1, a2)
-    y3, p3, q3 = _section1(x[3], p[3], q[3], b0, b1, b2, a1, a2)
-    return (y0, y1, y2, y3), (p0, p1, p2, p3), (q0, q1, q2, q3)
-
-
-@njit_inline
-def _moments1(y, b2, b4, pk, win, old):  # pragma: no cover - compiled
+def moments4(y, b2, b4, pk, win, old):  # pragma: no cover - compiled
     """a_w^2 and a_w^4 block sums, peak |a_w| and the running window sum (with the square
-    ``old`` leaving the window) after the weighted value y; also returns y^2."""
-    sq = y * y
-    return b2 + sq, fma(sq, sq, b4), np.maximum(pk, abs(y)), win + (sq - old), sq
+    ``old`` leaving the window) after the weighted value y, four lanes; also returns y^2:
+    (b2 + y^2, fma(y^2, y^2, b4), max(pk, |y|), win + (y^2 - old), y^2)."""
+    sq = mul4(y, y)
+    return add4(b2, sq), fma4(sq, sq, b4), maximum4(pk, abs4(y)), add4(win, sub4(sq, old)), sq
 
 
-@njit_contract
-def _contracted_square_add(a, b):  # pragma: no cover - compiled
-    """b + a a under the kernels' flags (the fused kernel's a_w^4 sum, ``b4 + sq * sq``)."""
-    out = np.empty_like(a)
-    for k in range(a.shape[0]):
-        out[k] = b[k] + a[k] * a[k]
-    return out
-
-
-_EXACT: list[bool] = []
+@njit_inline
+def stat4(x, y, xp, x2, ap, a2):  # pragma: no cover - compiled
+    """Peak |x|, sum of x^2, peak |a|, sum of a^2 after the sample (x, a) = (x, y), four
+    lanes: (max(xp, |x|), fma(x, x, x2), max(ap, |y|), fma(y, y, a2))."""
+    return maximum4(xp, abs4(x)), fma4(x, x, x2), maximum4(ap, abs4(y)), fma4(y, y, a2)
 
 
 def deferral_is_exact() -> bool:
-    """Whether this pass gives the fused kernel's numbers bit for bit on this machine.
-
-    The pass forms the a_w^4 sum with :func:`fma` (one rounding), because the fused
-    kernel's ``b4 + sq * sq`` is contracted to a multiply-add by the compiler on a CPU with
-    FMA instructions (AVX2 machines: tested bit for bit). Where the compile target has no
-    FMA (older x86, ``NUMBA_CPU_NAME=generic``) the kernel rounds twice, and the pass would
-    differ in the last bits of VDV: checked once per process on a value whose two
-    roundings differ (a = 1 + 2^-30, b = -(1 + 2^-29): one rounding gives 2^-60, two give
-    0). Without numba both round twice (True).
-    """
-    if not _EXACT:
-        if not NUMBA_AVAILABLE:
-            _EXACT.append(True)
-        else:
-            a = np.array([1.0 + 2.0**-30])
-            b = np.array([-(1.0 + 2.0**-29)])
-            _EXACT.append(bool(_contracted_square_add(a, b)[0] == 2.0**-60))
-    return _EXACT[0]
+    """Whether this pass gives the fused kernel's numbers bit for bit: always, since both
+    run the same explicit vector operations (:func:`section4`, :func:`moments4`,
+    :func:`stat4`: no multiply-add is left to the compiler's contraction, whose choice
+    depended on the code's shape and, on a target without FMA instructions, was absent).
+    Kept as the one place :class:`wheelvib.analysis.fused.FusedStream` asks."""
+    return True
 
 
 # ----------------------------------------------------------------------------- block passes
 @njit_inline
 def _stats_run(xbuf, obuf, j0, j1, i, xp, x2, ap, a2):  # pragma: no cover - compiled
-    """:func:`_stat1` of lanes i .. i + 3 over the buffered samples j0 .. j1 - 1 (a loop
+    """:func:`stat4` of lanes i .. i + 3 over the buffered samples j0 .. j1 - 1 (a loop
     without a branch: one basic block, which the SLP vectoriser packs)."""
     for j in range(j0, j1):
-        xs = _get4(xbuf, j, i)
-        ys = _get4(obuf, j, i)
-        c0 = _stat1(xs[0], ys[0], xp[0], x2[0], ap[0], a2[0])
-        c1 = _stat1(xs[1], ys[1], xp[1], x2[1], ap[1], a2[1])
-        c2 = _stat1(xs[2], ys[2], xp[2], x2[2], ap[2], a2[2])
-        c3 = _stat1(xs[3], ys[3], xp[3], x2[3], ap[3], a2[3])
-        xp = (c0[0], c1[0], c2[0], c3[0])
-        x2 = (c0[1], c1[1], c2[1], c3[1])
-        ap = (c0[2], c1[2], c2[2], c3[2])
-        a2 = (c0[3], c1[3], c2[3], c3[3])
+        xp, x2, ap, a2 = stat4(_get4(xbuf, j, i), _get4(obuf, j, i), xp, x2, ap, a2)
     return xp, x2, ap, a2
 
 
@@ -276,10 +208,10 @@ def _sections16(ybuf, j0, j1, i, p, q, b0, b1, b2, a1, a2):  # pragma: no cover 
     p0, p1, p2, p3 = p
     q0, q1, q2, q3 = q
     for j in range(j0, j1):
-        y0, p0, q0 = _section4(_get4(ybuf, j, i), p0, q0, b0, b1, b2, a1, a2)
-        y1, p1, q1 = _section4(_get4(ybuf, j, i + 4), p1, q1, b0, b1, b2, a1, a2)
-        y2, p2, q2 = _section4(_get4(ybuf, j, i + 8), p2, q2, b0, b1, b2, a1, a2)
-        y3, p3, q3 = _section4(_get4(ybuf, j, i + 12), p3, q3, b0, b1, b2, a1, a2)
+        y0, p0, q0 = section4(_get4(ybuf, j, i), p0, q0, b0, b1, b2, a1, a2)
+        y1, p1, q1 = section4(_get4(ybuf, j, i + 4), p1, q1, b0, b1, b2, a1, a2)
+        y2, p2, q2 = section4(_get4(ybuf, j, i + 8), p2, q2, b0, b1, b2, a1, a2)
+        y3, p3, q3 = section4(_get4(ybuf, j, i + 12), p3, q3, b0, b1, b2, a1, a2)
         _put4(ybuf, j, i, y0)
         _put4(ybuf, j, i + 4, y1)
         _put4(ybuf, j, i + 8, y2)
@@ -291,7 +223,7 @@ def _sections16(ybuf, j0, j1, i, p, q, b0, b1, b2, a1, a2):  # pragma: no cover 
 def _sections4(ybuf, j0, j1, i, p0, q0, b0, b1, b2, a1, a2):  # pragma: no cover - compiled
     """:func:`_sections16` for the four lanes i .. i + 3."""
     for j in range(j0, j1):
-        y0, p0, q0 = _section4(_get4(ybuf, j, i), p0, q0, b0, b1, b2, a1, a2)
+        y0, p0, q0 = section4(_get4(ybuf, j, i), p0, q0, b0, b1, b2, a1, a2)
         _put4(ybuf, j, i, y0)
     return p0, q0
 
@@ -341,7 +273,7 @@ def weigh_block(ybuf, nb, cnt0, sos, z1, z2):  # pragma: no cover - compiled
 
 @njit_inline
 def _moments_run(ybuf, ring, j0, j1, pos, i, b2, b4, pk, win, mx, domax):  # pragma: no cover
-    """:func:`_moments1` of lanes i .. i + 3 over samples j0 .. j1 - 1 (ring rows pos ..,
+    """:func:`moments4` of lanes i .. i + 3 over samples j0 .. j1 - 1 (ring rows pos ..,
     no wrap inside), and with ``domax`` the window maximum after each: two loops without
     a branch."""
     if domax:
@@ -358,21 +290,11 @@ def _moments_run(ybuf, ring, j0, j1, pos, i, b2, b4, pk, win, mx, domax):  # pra
 
 @njit_inline
 def _moments_row(ybuf, ring, j, r, i, b2, b4, pk, win):  # pragma: no cover - compiled
-    """:func:`_moments1` of lanes i .. i + 3 at sample j (ring row r, overwritten with the
+    """:func:`moments4` of lanes i .. i + 3 at sample j (ring row r, overwritten with the
     new squares): the new (b2, b4, pk, win) 4-tuples."""
-    y = _get4(ybuf, j, i)
-    old = _get4(ring, r, i)
-    c0 = _moments1(y[0], b2[0], b4[0], pk[0], win[0], old[0])
-    c1 = _moments1(y[1], b2[1], b4[1], pk[1], win[1], old[1])
-    c2 = _moments1(y[2], b2[2], b4[2], pk[2], win[2], old[2])
-    c3 = _moments1(y[3], b2[3], b4[3], pk[3], win[3], old[3])
-    _put4(ring, r, i, (c0[4], c1[4], c2[4], c3[4]))
-    return (
-        (c0[0], c1[0], c2[0], c3[0]),
-        (c0[1], c1[1], c2[1], c3[1]),
-        (c0[2], c1[2], c2[2], c3[2]),
-        (c0[3], c1[3], c2[3], c3[3]),
-    )
+    b2, b4, pk, win, sq = moments4(_get4(ybuf, j, i), b2, b4, pk, win, _get4(ring, r, i))
+    _put4(ring, r, i, sq)
+    return b2, b4, pk, win
 
 
 @njit_inline
