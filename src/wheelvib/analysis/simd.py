@@ -49,6 +49,7 @@ __all__ = [
 if NUMBA_AVAILABLE:  # pragma: no cover - compiled; exercised through the kernels' tests
     from llvmlite import ir
     from numba.core import cgutils, types
+    from numba.core.errors import TypingError
     from numba.extending import intrinsic
 
     _D = ir.DoubleType()
@@ -79,9 +80,9 @@ if NUMBA_AVAILABLE:  # pragma: no cover - compiled; exercised through the kernel
 
     def _check_array(ary, nidx):
         if not (isinstance(ary, types.Array) and ary.dtype == types.float64):
-            raise TypeError("simd: a float64 array is needed")
+            raise TypingError(f"simd: a float64 array is needed, not {ary}")
         if ary.ndim != nidx or ary.layout != "C":
-            raise TypeError(f"simd: a C-contiguous {nidx}-D array is needed")
+            raise TypingError(f"simd: a C-contiguous {nidx}-D array is needed, not {ary}")
 
     @intrinsic
     def _load(typingctx, ary, idx):
@@ -117,7 +118,13 @@ if NUMBA_AVAILABLE:  # pragma: no cover - compiled; exercised through the kernel
             return True
         if isinstance(typ, (types.Float, types.Integer)):
             return True
-        raise TypeError("simd: operands are 4-tuples of float64 or scalars")
+        raise TypingError(f"simd: operands are 4-tuples of float64 or scalars, not {typ}")
+
+    #: numba's fast-math pass gives every float instruction *without* flags the kernel's
+    #: flags ("contract": the product and the sum could then be fused by LLVM); "arcp"
+    #: (reciprocals may replace a division) means nothing to a sum or a product, and being a
+    #: flag it keeps numba's pass from adding "contract" (tests/analysis/test_simd.py)
+    _NO_CONTRACT = ("arcp",)
 
     def _declare(builder, name, nargs):
         fnty = ir.FunctionType(_V4, [_V4] * nargs)
@@ -151,7 +158,7 @@ if NUMBA_AVAILABLE:  # pragma: no cover - compiled; exercised through the kernel
 
             def codegen(context, builder, signature, args):
                 x, y = _operands(context, builder, signature, args)
-                return _tuple(context, builder, getattr(builder, op)(x, y))
+                return _tuple(context, builder, getattr(builder, op)(x, y, flags=_NO_CONTRACT))
 
             return _T4(a, b), codegen
 
@@ -171,7 +178,8 @@ if NUMBA_AVAILABLE:  # pragma: no cover - compiled; exercised through the kernel
             nan = builder.fcmp_unordered("uno", x, y)
             keep = builder.fcmp_ordered(">=", x, y)
             m = builder.select(keep, x, y)
-            return _tuple(context, builder, builder.select(nan, builder.fadd(x, y), m))
+            either = builder.fadd(x, y, flags=_NO_CONTRACT)  # NaN where one is NaN
+            return _tuple(context, builder, builder.select(nan, either, m))
 
         return _T4(a, b), codegen
 
