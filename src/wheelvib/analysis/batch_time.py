@@ -216,8 +216,9 @@ def _lanes_core(
     Per lane the operations and their order are those of ``_fused_core``: the solve by
     :func:`wheelvib.analysis.step.solve_lanes`, the elementwise predictor, corrector and
     finish by the step's own helpers over the flattened (n LANES) state, and the weighting
-    and reductions as flat loops over (body, lane) that the loop vectoriser packs, so every
-    configuration is bit for bit its single run."""
+    and reductions as flat loops over (body, lane), four lanes a vector, of the fused
+    kernel's per-lane arithmetic (:func:`wheelvib.analysis.weigh_pass.section4`,
+    ``moments4``, ``stat4``), so every configuration is bit for bit its single run."""
     n = x.shape[0]
     width = x.shape[1]  # LANES (dense maps) or the sparse record's width
     sparse = SI.shape[0] > 0

@@ -763,9 +763,9 @@ class FusedStream:
         every :data:`PIPE_SAMPLES` samples), in the ``background`` given to
         :meth:`advance` (a second core) or in place: the same results bit for bit. None
         (default): deferred when ``advance`` is given a ``Background`` that runs a thread;
-        never without a weighting, with ``record_acceleration`` or where the pass would not
-        be bit for bit (:func:`~wheelvib.analysis.weigh_pass.deferral_is_exact`: a compile
-        target without FMA). Memory: ``backlog + 2``
+        never without a weighting or with ``record_acceleration`` (the pass runs the
+        kernel's own vector arithmetic, so it is bit for bit on every target:
+        :func:`~wheelvib.analysis.weigh_pass.deferral_is_exact`). Memory: ``backlog + 2``
         buffers of PIPE_SAMPLES x 2 npad doubles (4 MiB for the 13-body model with the
         default backlog of 2), the window's ring and a 64-row block.
 
