@@ -58,12 +58,23 @@ def _maxabs(a, b, out):  # pragma: no cover - compiled
 
 
 def test_maximum_and_abs_are_numpy_s():
-    a = np.array([1.0, -2.0, np.nan, 0.5, 3.0, np.nan, -np.inf, 0.0])
-    b = np.array([-3.0, 1.0, 1.0, np.nan, 2.0, 1.0, -1.0, -0.0])
+    a = np.array([1.0, -2.0, np.nan, 0.5, 3.0, np.nan, -np.inf, 1.5])
+    b = np.array([-3.0, 1.0, 1.0, np.nan, 2.0, 1.0, -1.0, 2.5])
     out = np.zeros(8)
     _maxabs(a, b, out)
     np.testing.assert_array_equal(out[:4], np.maximum(a[:4], np.abs(b[:4])))
     np.testing.assert_array_equal(out[4:], np.maximum(a[4:], b[4:]))
+
+
+def test_maximum_of_equal_operands_is_the_first():
+    # -0.0 and +0.0 compare equal: the first operand is kept (numba's np.maximum does the
+    # same; numpy's own may return the other zero). The kernels never compare signed zeros
+    # that matter (peaks of |y|, sums of squares).
+    a = np.array([0.0, 0.0, 0.0, 0.0, -0.0, -0.0, -0.0, -0.0])
+    b = -a
+    out = np.zeros(8)
+    _maxabs(a, b, out)  # lanes 4..7: maximum(a, b) = a = -0.0
+    assert np.all(np.signbit(out[4:])) and not np.any(np.signbit(out[:4]))
 
 
 @njit_contract
@@ -81,6 +92,34 @@ def test_loads_and_stores_address_rows_and_lanes():
     np.testing.assert_array_equal(dst, src)
 
 
+@njit_contract
+def _shifted(a, out):  # pragma: no cover - compiled
+    simd.store4(out, 0, simd.load4(a, 1))  # an unaligned address
+
+
+def test_loads_at_any_offset():
+    a = np.arange(8.0)
+    out = np.zeros(4)
+    _shifted(a, out)
+    np.testing.assert_array_equal(out, a[1:5])
+
+
+@njit_contract
+def _float_index(a):  # pragma: no cover - compiled
+    return simd.load4(a, 1.5)
+
+
+@njit_contract
+def _store_three(a):  # pragma: no cover - compiled
+    simd.store4(a, 0, (1.0, 2.0, 3.0))
+
+
+@njit_contract
+def _fma_of_floats32(a):  # pragma: no cover - compiled
+    t = (np.float32(1.0), np.float32(2.0), np.float32(3.0), np.float32(4.0))
+    return simd.fma4(t, t, simd.load4(a, 0))
+
+
 def test_arrays_that_are_not_contiguous_float64_are_refused():
     from numba.core.errors import TypingError
 
@@ -88,3 +127,9 @@ def test_arrays_that_are_not_contiguous_float64_are_refused():
         _copy_rows(np.zeros((3, 24))[:, ::2], np.zeros((3, 12)))
     with pytest.raises(TypingError, match="float64"):
         _copy_rows(np.zeros((3, 12), dtype=np.float32), np.zeros((3, 12)))
+    with pytest.raises(TypingError, match="indices are integers"):
+        _float_index(np.zeros(8))
+    with pytest.raises(TypingError, match="4-tuple of float64"):
+        _store_three(np.zeros(8))
+    with pytest.raises(TypingError, match="4-tuples of float64"):
+        _fma_of_floats32(np.zeros(8))

@@ -175,7 +175,8 @@ PIPE_SAMPLES = 4096
 # stat4 (explicit vector operations, module simd), shared with the deferred pass, which
 # therefore gives these numbers bit for bit. Each section's coefficients are read once for
 # the sixteen lanes and its four recursions are independent (docs/performance.md, "Vector
-# weighting (`vw`)"). Every index is unsigned (numba wraps a negative signed index around).
+# weighting (`vw`)"). The coefficients' indices are unsigned (numba wraps a negative signed
+# index around, a select per load); load4 and store4 never wrap (non-negative indices only).
 @njit_inline
 def _moments4at(y, iu, pu, ring, wb2, wb4, wpk, wwin):  # pragma: no cover - compiled
     """:func:`~wheelvib.analysis.weigh_pass.moments4` of lanes iu .. iu + 3 at ring row pu."""
@@ -897,7 +898,7 @@ class FusedStream:
         ``record_acceleration`` (a spectra ride weights in the kernel, its Welch pass takes
         the second core)."""
         if self._sos.shape[0] == 0 or self.record_acceleration or not deferral_is_exact():
-            return False  # (no FMA on this target: the pass would differ in VDV's last bits)
+            return False  # (deferral_is_exact: the pass runs the kernel's own arithmetic)
         if self.defer_weighting is not None:
             return bool(self.defer_weighting)
         return background is not None and bool(getattr(background, "overlap", False))

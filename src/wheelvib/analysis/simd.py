@@ -5,11 +5,11 @@ Why
 ---
 The per-sample reductions of the fused kernel (the ISO 2631-1 weighting sections, a_w^2,
 a_w^4, peak |a_w|, the running window; the peaks and sums of squares of x and a) were
-written lane by lane, four lanes at a time, for numba's SLP vectoriser to pack. It packed
-some and left the rest scalar (``inspect_asm``: 36 ``vfmadd231sd`` and 34 ``vfnmadd132sd``
-against 29 packed ``vfmadd231pd``; docs/performance.md, "Deferred weighting"), and which
-multiply-adds the "contract" flag fused depended on the shape of the code around them,
-lane by lane. Here every operation is one LLVM vector instruction on ``<4 x double>``:
+written lane by lane, four lanes at a time, for numba's SLP vectoriser to pack, and which
+multiply-adds the "contract" flag fused was LLVM's choice, which depended on the shape of
+the code around them, lane by lane (docs/performance.md, "Deferred weighting": one lane of
+four left unfused in a block loop). Here every operation is one LLVM vector instruction on
+``<4 x double>``:
 
 * the values a kernel computes are fixed by the code, not by the vectoriser: a
   multiply-add is :func:`fma4` (``llvm.fma.v4f64``, one rounding, on any target), a product
@@ -18,14 +18,24 @@ lane by lane. Here every operation is one LLVM vector instruction on ``<4 x doub
   loop structure (the fused kernel and the deferred pass of
   :mod:`wheelvib.analysis.weigh_pass`);
 * the weighting of one sample (16 lanes, four sections) takes 31 ns instead of 50 on the
-  2-core AMD Zen 3 VM (docs/performance.md, "Vector weighting (`vw`)").
+  2-core AMD Zen 3 VM (docs/performance.md, "Vector weighting (`vw`)"): mostly because a
+  call now takes sixteen lanes, reading each section's coefficients once for four
+  independent recursions, and because the terms of a state that do not wait for y are
+  added first.
 
 A 4-tuple (``UniTuple(float64, 4)``) is the value type: each helper builds the vector from
 the tuple's elements and returns its lanes as a tuple; LLVM folds these element moves, so
 a chain of helpers stays in vector registers. :func:`load4` and :func:`store4` read and
 write four adjacent elements of a C-contiguous array at ``[i]`` or ``[j, i]``
-(``i`` .. ``i + 3`` in bounds: the caller's loop guarantees it; no bounds check, no
-wraparound of negative indices: pass unsigned or non-negative indices).
+(``i`` .. ``i + 3`` in bounds: the caller's loop guarantees it; no bounds check, even
+with ``NUMBA_BOUNDSCHECK``, and no wraparound of negative indices: pass non-negative
+integers). Anything but a C-contiguous float64 array, integer indices and 4-tuples of
+float64 (or scalars, broadcast) is refused when the kernel is compiled (``TypingError``).
+
+A target without FMA instructions (x86 before Haswell / Piledriver, or
+``NUMBA_CPU_NAME=generic``) computes ``llvm.fma`` by a call to libm's ``fma`` per lane:
+the same numbers, about 3x the fused kernel's time (0.71 against 0.13-0.15 us/step, the
+review of `vw`).
 
 Without numba, the same functions work on Python tuples with Python floats (an fma then
 rounds twice, in every caller alike).
@@ -78,6 +88,13 @@ if NUMBA_AVAILABLE:  # pragma: no cover - compiled; exercised through the kernel
         )  # fmt: skip
         return builder.bitcast(p, _V4.as_pointer())
 
+    def _check_index(idx):
+        """The number of indices of ``idx`` (an integer, or a tuple of integers)."""
+        parts = tuple(idx) if isinstance(idx, types.BaseTuple) else (idx,)
+        if not all(isinstance(t, types.Integer) for t in parts):
+            raise TypingError(f"simd: indices are integers, not {idx}")
+        return len(parts)
+
     def _check_array(ary, nidx):
         if not (isinstance(ary, types.Array) and ary.dtype == types.float64):
             raise TypingError(f"simd: a float64 array is needed, not {ary}")
@@ -86,7 +103,7 @@ if NUMBA_AVAILABLE:  # pragma: no cover - compiled; exercised through the kernel
 
     @intrinsic
     def _load(typingctx, ary, idx):
-        nidx = len(idx) if isinstance(idx, types.BaseTuple) else 1
+        nidx = _check_index(idx)
         _check_array(ary, nidx)
 
         def codegen(context, builder, signature, args):
@@ -100,8 +117,10 @@ if NUMBA_AVAILABLE:  # pragma: no cover - compiled; exercised through the kernel
 
     @intrinsic
     def _store(typingctx, ary, idx, value):
-        nidx = len(idx) if isinstance(idx, types.BaseTuple) else 1
+        nidx = _check_index(idx)
         _check_array(ary, nidx)
+        if value != _T4:
+            raise TypingError(f"simd: the value stored is a 4-tuple of float64, not {value}")
 
         def codegen(context, builder, signature, args):
             inds = cgutils.unpack_tuple(builder, args[1]) if nidx > 1 else [args[1]]
@@ -114,9 +133,7 @@ if NUMBA_AVAILABLE:  # pragma: no cover - compiled; exercised through the kernel
         return types.void(ary, idx, value), codegen
 
     def _lanes(typ):
-        if isinstance(typ, types.UniTuple) and typ.count == 4:
-            return True
-        if isinstance(typ, (types.Float, types.Integer)):
+        if typ == _T4 or isinstance(typ, (types.Float, types.Integer)):
             return True
         raise TypingError(f"simd: operands are 4-tuples of float64 or scalars, not {typ}")
 

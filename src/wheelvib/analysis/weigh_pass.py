@@ -118,12 +118,6 @@ def _add4(s, t):  # pragma: no cover - compiled
     return s[0] + t[0], s[1] + t[1], s[2] + t[2], s[3] + t[3]
 
 
-@njit_inline
-def _max4(s, t):  # pragma: no cover - compiled
-    """Lane-wise maximum, np.maximum (:func:`wheelvib.analysis.simd.maximum4`: a select)."""
-    return maximum4(s, t)
-
-
 # The per-lane arithmetic of the weighting and the reductions, written once for the fused
 # kernel (wheelvib.analysis.fused, per sample) and this pass (over time): four lanes as one
 # vector (module simd), every multiply-add an explicit fma4 and every other operation one
@@ -170,7 +164,7 @@ def deferral_is_exact() -> bool:
 @njit_inline
 def _stats_run(xbuf, obuf, j0, j1, i, xp, x2, ap, a2):  # pragma: no cover - compiled
     """:func:`stat4` of lanes i .. i + 3 over the buffered samples j0 .. j1 - 1 (a loop
-    without a branch: one basic block, which the SLP vectoriser packs)."""
+    without a branch)."""
     for j in range(j0, j1):
         xp, x2, ap, a2 = stat4(_get4(xbuf, j, i), _get4(obuf, j, i), xp, x2, ap, a2)
     return xp, x2, ap, a2
@@ -280,7 +274,7 @@ def _moments_run(ybuf, ring, j0, j1, pos, i, b2, b4, pk, win, mx, domax):  # pra
         for j in range(j0, j1):
             r = pos + (j - j0)
             b2, b4, pk, win = _moments_row(ybuf, ring, j, r, i, b2, b4, pk, win)
-            mx = _max4(mx, win)
+            mx = maximum4(mx, win)
     else:
         for j in range(j0, j1):
             r = pos + (j - j0)
@@ -340,7 +334,7 @@ def moments_block(ybuf, nb, jf, pos0, seen0, ring, wa):  # pragma: no cover - co
                     w3 += ring[r, i + 3]
                 win = (w0, w1, w2, w3)
                 if domax:
-                    mx = _max4(mx, win)
+                    mx = maximum4(mx, win)
             pos += e - j
             seen += e - j
             if pos == m:
