@@ -400,16 +400,36 @@ def _split_factor(N: int, top: int) -> int:
     return 1
 
 
+#: Residues of the split transform given to one pocketfft call (:func:`_sample_into_split`,
+#: task ``hour``): 6, every residue of a request in one call (D <= 6). Each call of
+#: scipy's pocketfft allocates work buffers of 4 rows of the sub-transform (19 MB at
+#: 1 h), which glibc gives back and faults in again on the next call in a fresh process
+#: (about 5,000 page faults a call, 5-6 us each on the 2-core VM): a call a request
+#: instead of a call a residue cut the 60-min ride's page faults from 135,000 to 45,000
+#: and its inputs from 0.25-0.34 to 0.17-0.18 us/step (docs/performance.md, "The hour's
+#: inputs (`hour`)"). The price: the work array of every residue, 16 bytes a point of
+#: the period, and the D residues' phase factors.
+SPLIT_RESIDUES = 6
+
+
 def _sample_into_split(requests, outs, D: int) -> None:
     """:func:`_sample_into` of a long period as D interleaved transforms: with M = N / D
     and every line k below M / 2, the samples i = D j + r are
 
         h_{Dj+r} = (1/N) sum_k X_k w_N^{k (Dj + r)} = (1/D) irfft_M(X_k w_N^{k r})_j,
 
-    one inverse real FFT of M points per residue r (written into ``out[:, r::D]``). The
-    same finite Fourier series as the one transform of N points, to round-off (5e-16 of
-    the largest value), at about 0.7 of its time on the 2-core VM (the sub-transforms are
-    cache-sized) and a D-th of its work array (docs/performance.md, "Long random rides")."""
+    one inverse real FFT of M points per residue r. The same finite Fourier series as the
+    one transform of N points, to round-off (5e-16 of the largest value), at about 0.7 of
+    its time on the 2-core VM (docs/performance.md, "Long random rides (`long`)").
+
+    :data:`SPLIT_RESIDUES` residues r0 ... r0 + R - 1 go through one pocketfft call: the
+    work array Y of shape (2, R, M / 2 + 1) (heights, slopes x residues) and the output
+    ``out[:, r0 + Dj + i]`` as a (2, R, M) strided view of the same memory, so that the
+    4 rows pocketfft computes in its SIMD lanes are residues side by side (its rows are the
+    same numbers in any lane or alone: checked by :func:`_pocketfft_c2r`, so the samples
+    are those of one call a residue bit for bit) and each cache line of the period's
+    columns is written about once a request instead of once a residue (the 60-min ride's
+    inputs: docs/performance.md, "The hour's inputs (`hour`)")."""
     p0 = requests[0][0]
     N = p0.n_points
     M = N // D
@@ -426,19 +446,37 @@ def _sample_into_split(requests, outs, D: int) -> None:
             c = c * np.exp(2j * np.pi * n[:t] * shift_m)
         h = c * (N / 2.0)
         bases.append((h, h * tw[:t]))
-    Y = np.empty((2, mb), dtype=complex)
-    Y[:, top:] = 0.0
+    R = max(1, min(SPLIT_RESIDUES, D))
+    Y = np.empty((2, R, mb), dtype=complex)
+    Y[:, :, top:] = 0.0
     c2r = _pocketfft_c2r()
     k = np.arange(top, dtype=np.int64)
-    for r in range(D):
-        phase = _cis(((k * r) % N) * (2.0 * np.pi / N))  # w_N^{k r}, reduced modulo N
-        phase *= 1.0 / D
+    for r0 in range(0, D, R):
+        rs = range(r0, min(r0 + R, D))
+        W = Y[:, : len(rs)]
+        phases = []
+        for r in rs:
+            phase = _cis(((k * r) % N) * (2.0 * np.pi / N))  # w_N^{k r}, reduced modulo N
+            phase *= 1.0 / D
+            phases.append(phase)
         for (h, dh), t, out in zip(bases, tops, outs, strict=True):
-            np.multiply(h, phase[:t], out=Y[0, :t])
-            np.multiply(dh, phase[:t], out=Y[1, :t])
+            for i, phase in enumerate(phases):
+                np.multiply(h, phase[:t], out=W[0, i, :t])
+                np.multiply(dh, phase[:t], out=W[1, i, :t])
             if t < top:
-                Y[:, t:top] = 0.0
-            c2r(Y, (1,), M, False, 2, out[:, r::D], 1)
+                W[:, :, t:top] = 0.0
+            c2r(W, (2,), M, False, 2, _residue_view(out, D, r0, len(rs)), 1)
+
+
+def _residue_view(out: np.ndarray, D: int, r0: int, R: int) -> np.ndarray:
+    """The samples r0 + i + D j (i < R, j < N / D) of a (2, N) float64 view ``out`` (any
+    strides) as a (2, R, N / D) view of its memory (never a copy): ``[h, i, j]`` is
+    ``out[h, r0 + i + D j]``."""
+    s0, s1 = out.strides
+    view = np.lib.stride_tricks.as_strided(
+        out[:, r0:], shape=(2, R, out.shape[1] // D), strides=(s0, s1, D * s1)
+    )
+    return view
 
 
 def _sample_into(requests, outs) -> None:
