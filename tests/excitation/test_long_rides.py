@@ -218,3 +218,52 @@ def test_a_ride_whose_whole_period_exceeds_its_budget_takes_the_blocks(model):
     none = dc_replace(DEFAULT_LIMITS, max_memory_bytes=int(blocks.memory_bytes // 2))
     with pytest.raises(ParameterError, match="memory"):
         plan_ride(model, "iso8608:B", 1.0, T, limits=none, **kw)
+
+
+def test_split_residues_in_one_call_are_one_call_a_residue_bit_for_bit(monkeypatch):
+    """Task ``hour``: the residues of a request given to pocketfft in one call (a (2, R, M)
+    strided view of the output) give the samples of one call a residue bit for bit, for
+    any block of residues (R = 1, 2, 4, 6; a last block shorter than R) and D = 3-6, on
+    one and two FFT threads; and equal the one transform to round-off."""
+    prof = roads.generate_profile(1e-4, 60.0, 2e-3, seed=7, band_cycles_per_m=(0.5, 40.0))
+    N = prof.n_points
+    reqs = [(prof, 0.0, 0), (prof, 0.0, 1), (prof, 0.37e-3, 0)]
+    ref = [prof.sample(s, track) for _, s, track in reqs]
+    one_call_a_residue = {}
+    for D in (6, 5, 4, 3):
+        assert N % D == 0 and prof.k_first + prof.band_spectra.shape[1] <= (N // D) // 2
+        got = {}
+        for R in (1, 2, 4, 6):
+            monkeypatch.setattr(roads, "SPLIT_RESIDUES", R)
+            cols = np.full((N, 2, len(reqs) + 1), np.nan)  # strided columns, as a ride's
+            roads._sample_into_split(reqs, [cols[:, :, i].T for i in range(len(reqs))], D)
+            assert np.isnan(cols[:, :, -1]).all()  # nothing written outside the views
+            got[R] = cols[:, :, :-1]
+        for R in (2, 4, 6):
+            assert np.array_equal(got[R], got[1])
+        for i, (h, dh) in enumerate(ref):
+            assert np.max(np.abs(got[1][:, 0, i] - h)) < 1e-14 * np.max(np.abs(h))
+            assert np.max(np.abs(got[1][:, 1, i] - dh)) < 1e-14 * np.max(np.abs(dh))
+        one_call_a_residue[D] = got[1]
+    monkeypatch.setattr(roads, "SPLIT_MIN_POINTS", 0)
+    monkeypatch.setattr(roads, "SPLIT_RESIDUES", 6)
+    threads = []
+    for workers in (1, 2):
+        cols = np.full((N, 2, len(reqs)), np.nan)
+        roads.sample_many_into(reqs, [cols[:, :, i].T for i in range(len(reqs))], workers)
+        threads.append(cols)
+    assert np.array_equal(threads[0], threads[1])
+    assert np.array_equal(threads[0], one_call_a_residue[6])  # D = 6, the rule's choice
+
+
+def test_residue_view_is_a_view_of_the_output():
+    """``_residue_view`` is the samples r0 + i + D j of a strided (2, N) view, in place."""
+    buf = np.zeros((24, 3))
+    out = buf[:, 1:3].T  # (2, 24), strides (8, 24)
+    v = roads._residue_view(out, 6, 2, 3)
+    assert v.shape == (2, 3, 4) and np.shares_memory(v, buf)
+    v[...] = np.arange(24).reshape(2, 3, 4) + 1.0
+    for h in range(2):
+        for i in range(3):
+            assert np.array_equal(out[h, 2 + i :: 6], v[h, i])
+    assert np.count_nonzero(out) == 2 * 3 * 4 and not buf[:, 0].any()

@@ -438,14 +438,6 @@ def _sample_into_split(requests, outs, D: int) -> None:
     top = max(tops)
     n = np.arange(top) / p0.period_m
     tw = 2j * np.pi * n
-    bases = []
-    for (p, shift_m, track), t in zip(requests, tops, strict=True):
-        # the lines above the band are zero (any shift): only the band's are transformed
-        c = _spectra_to(p, t)[track]
-        if shift_m != 0.0:
-            c = c * np.exp(2j * np.pi * n[:t] * shift_m)
-        h = c * (N / 2.0)
-        bases.append((h, h * tw[:t]))
     R = max(1, min(SPLIT_RESIDUES, D))
     Y = np.empty((2, R, mb), dtype=complex)
     Y[:, :, top:] = 0.0
@@ -459,13 +451,27 @@ def _sample_into_split(requests, outs, D: int) -> None:
             phase = _cis(((k * r) % N) * (2.0 * np.pi / N))  # w_N^{k r}, reduced modulo N
             phase *= 1.0 / D
             phases.append(phase)
-        for (h, dh), t, out in zip(bases, tops, outs, strict=True):
+        for (p, shift_m, track), t, out in zip(requests, tops, outs, strict=True):
+            # a request's heights' and slopes' lines, built where they are used (one block
+            # of residues: once, and not held for the other requests' transforms)
+            h, dh = _split_lines(p, shift_m, track, t, n, tw, N)
             for i, phase in enumerate(phases):
                 np.multiply(h, phase[:t], out=W[0, i, :t])
                 np.multiply(dh, phase[:t], out=W[1, i, :t])
+            del h, dh
             if t < top:
                 W[:, :, t:top] = 0.0
             c2r(W, (2,), M, False, 2, _residue_view(out, D, r0, len(rs)), 1)
+
+
+def _split_lines(p, shift_m, track, t, n, tw, N):
+    """The lines below ``t`` of a request's heights and slopes, times N / 2 (irfft's
+    scale): the lines above the band are zero (any shift), so only the band's are built."""
+    c = _spectra_to(p, t)[track]
+    if shift_m != 0.0:
+        c = c * np.exp(2j * np.pi * n[:t] * shift_m)
+    h = c * (N / 2.0)
+    return h, h * tw[:t]
 
 
 def _residue_view(out: np.ndarray, D: int, r0: int, R: int) -> np.ndarray:
