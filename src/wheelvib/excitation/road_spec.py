@@ -882,7 +882,12 @@ def record_cost(
             # this 129. Split into D transforms (longer periods, roads._sample_into_split):
             # the requests' spectra held (ten spectra in all) and the sub-transforms' work
             # (8); traced 93, resident 96 at 60 min, this 98 (docs/performance.md, "Long
-            # random rides (`long`)")
+            # random rides (`long`)"). Since task ``hour`` every residue of a request in
+            # one call (a work array of 16 bytes a point, the D residues' phase factors;
+            # a request's lines no longer held for the others): traced 103 at 10-60 min
+            # (125 at 2.5 ms), resident 100 at 35-60 min, within this estimate (117 at
+            # 1 ms, 163 at 2.5 ms), which is unchanged (docs/performance.md, "The hour's
+            # inputs (`hour`)")
             spectrum = 2 * 16.0 * lines / max(points, 1)
             extra_points = points
             if points > SPLIT_MIN_POINTS:

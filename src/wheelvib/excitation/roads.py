@@ -346,11 +346,12 @@ def sample_many_into(requests, outs, workers: int | None = None) -> None:
     request's (heights, slopes) written into ``outs[i]``, a float64 view of shape (2, N)
     with any strides (the columns of a chunked ride's inputs), bit for bit: the spectra of
     every row are :func:`sample_many`'s and each is transformed by the same pocketfft call,
-    a request at a time through a reused work array of two rows (the whole period's
-    spectra of a ride are never held at once). ``workers`` (default :data:`FFT_WORKERS`):
-    threads, each with its own work array and requests (pocketfft releases the GIL; each
-    call's numbers do not depend on the thread). Without scipy's private ``pypocketfft``,
-    :func:`sample_many`'s rows are copied in."""
+    a request at a time through a reused work array of two rows (above
+    :data:`SPLIT_MIN_POINTS`, 2 D rows of N / D points: :func:`_sample_into_split`; the
+    whole period's spectra of a ride are never held at once). ``workers`` (default
+    :data:`FFT_WORKERS`): threads, each with its own work array and requests (pocketfft
+    releases the GIL; each call's numbers do not depend on the thread). Without scipy's
+    private ``pypocketfft``, :func:`sample_many`'s rows are copied in."""
     requests, outs = list(requests), list(outs)
     if not requests:
         return
@@ -592,7 +593,10 @@ SAMPLE_MANY_BYTES = 1 << 25
 #: requests shared between two threads), at most the CPUs this process may use. Each row
 #: is the same pocketfft computation on any thread, so the realisation does not depend on
 #: it (tested). 1 by default: a second thread cut no wall time on the shared 2-core VM
-#: and cost CPU (docs/performance.md, "Random road inputs (`rnd`)").
+#: and cost CPU (docs/performance.md, "Random road inputs (`rnd`)"); for the hour's
+#: split transforms (task ``hour``) it cut the inputs' wall time by 10-30 % with the other
+#: core half busy, at 10-30 % more CPU and a second work array and phase factors (24 bytes
+#: a point more than ``road_spec.record_cost`` estimates): not the default.
 FFT_WORKERS = 1
 
 

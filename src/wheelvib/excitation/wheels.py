@@ -331,8 +331,9 @@ RANDOM_ROAD_MAX_POINTS = 1 << 23
 #: at 1 m/s and 1 kHz (task ``long``; 2^19 before, 8.7 min). The whole period costs a
 #: fraction of the chirp-z blocks a point, and more so the longer the ride (a 60-min ride's
 #: inputs 0.31-0.32 against 2.5-2.7 us/step), in memory that grows with the period: the
-#: columns (2 m doubles a point) and the transforms' work, about 96 bytes a point resident
-#: above 2^19 points (``roads._sample_into_split``; 128 at most 2^19), 350 MB at 1 h,
+#: columns (2 m doubles a point) and the transforms' work, about 100 bytes a point resident
+#: above 2^19 points (``roads._sample_into_split``, every residue of a request in one call
+#: since task ``hour``: 96 before; 128 at most 2^19), 365 MB at 1 h,
 #: which ``road_spec.record_cost`` estimates before anything is allocated. Longer periods (up to
 #: RANDOM_ROAD_MAX_POINTS, which stays above this bound) take the chirp-z blocks: memory
 #: bounded by the block, the same numbers to round-off (5e-15 of the r.m.s.).
