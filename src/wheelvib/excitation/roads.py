@@ -404,12 +404,14 @@ def _split_factor(N: int, top: int) -> int:
 #: Residues of the split transform given to one pocketfft call (:func:`_sample_into_split`,
 #: task ``hour``): 6, every residue of a request in one call (D <= 6). Each call of
 #: scipy's pocketfft allocates work buffers of 4 rows of the sub-transform (19 MB at
-#: 1 h), which glibc gives back and faults in again on the next call in a fresh process
-#: (about 5,000 page faults a call, 5-6 us each on the 2-core VM): a call a request
-#: instead of a call a residue cut the 60-min ride's page faults from 135,000 to 45,000
-#: and its inputs from 0.25-0.34 to 0.17-0.18 us/step (docs/performance.md, "The hour's
-#: inputs (`hour`)"). The price: the work array of every residue, 16 bytes a point of
-#: the period, and the D residues' phase factors.
+#: 1 h), which glibc maps afresh and faults in on every call once they exceed its
+#: (dynamic) mmap threshold: about 4,700 page faults a call, 5-6 us each on the 2-core
+#: VM. A call a request instead of a call a residue: 4 calls an hour instead of 24, the
+#: 60-min inputs' page faults 115,000 -> 8,000 and the bench's 10-60 min inputs 0.26-0.29
+#: -> 0.14-0.15 us/step (docs/performance.md, "The hour's inputs (`hour`)"). The price:
+#: the work array of every residue (16 bytes a point of the period) and the D residues'
+#: phase factors, partly paid back by building a request's lines at its call: traced
+#: 93 -> 103 bytes a point, resident 96 -> 100, within ``road_spec.record_cost``'s 117.
 SPLIT_RESIDUES = 6
 
 
@@ -425,12 +427,12 @@ def _sample_into_split(requests, outs, D: int) -> None:
 
     :data:`SPLIT_RESIDUES` residues r0 ... r0 + R - 1 go through one pocketfft call: the
     work array Y of shape (2, R, M / 2 + 1) (heights, slopes x residues) and the output
-    ``out[:, r0 + Dj + i]`` as a (2, R, M) strided view of the same memory, so that the
-    4 rows pocketfft computes in its SIMD lanes are residues side by side (its rows are the
-    same numbers in any lane or alone: checked by :func:`_pocketfft_c2r`, so the samples
-    are those of one call a residue bit for bit) and each cache line of the period's
-    columns is written about once a request instead of once a residue (the 60-min ride's
-    inputs: docs/performance.md, "The hour's inputs (`hour`)")."""
+    ``out[:, r0 + i + Dj]`` as a (2, R, M) strided view of the same memory
+    (:func:`_residue_view`). Fewer calls, fewer of pocketfft's per-call work buffers
+    faulted in (the 60-min ride's inputs: docs/performance.md, "The hour's inputs
+    (`hour`)"); neighbouring samples are written by one call. pocketfft's rows are the same
+    numbers in any SIMD lane or alone (checked by :func:`_pocketfft_c2r`), so the samples
+    are those of one call a residue bit for bit (tested)."""
     p0 = requests[0][0]
     N = p0.n_points
     M = N // D
