@@ -597,8 +597,9 @@ SAMPLE_MANY_BYTES = 1 << 25
 #: it (tested). 1 by default: a second thread cut no wall time on the shared 2-core VM
 #: and cost CPU (docs/performance.md, "Random road inputs (`rnd`)"); for the hour's
 #: split transforms (task ``hour``) it cut the inputs' wall time by 10-30 % with the other
-#: core half busy, at 10-30 % more CPU and a second work array and phase factors (24 bytes
-#: a point more than ``road_spec.record_cost`` estimates): not the default.
+#: core half busy, at 10-30 % more CPU, nothing measurable with both cores busy, and it
+#: holds a second work array and phase factors (24 bytes a point more than
+#: ``road_spec.record_cost`` estimates): not the default.
 FFT_WORKERS = 1
 
 
