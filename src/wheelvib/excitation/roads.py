@@ -346,11 +346,12 @@ def sample_many_into(requests, outs, workers: int | None = None) -> None:
     request's (heights, slopes) written into ``outs[i]``, a float64 view of shape (2, N)
     with any strides (the columns of a chunked ride's inputs), bit for bit: the spectra of
     every row are :func:`sample_many`'s and each is transformed by the same pocketfft call,
-    a request at a time through a reused work array of two rows (the whole period's
-    spectra of a ride are never held at once). ``workers`` (default :data:`FFT_WORKERS`):
-    threads, each with its own work array and requests (pocketfft releases the GIL; each
-    call's numbers do not depend on the thread). Without scipy's private ``pypocketfft``,
-    :func:`sample_many`'s rows are copied in."""
+    a request at a time through a reused work array of two rows (above
+    :data:`SPLIT_MIN_POINTS`, 2 D rows of N / D points: :func:`_sample_into_split`; the
+    whole period's spectra of a ride are never held at once). ``workers`` (default
+    :data:`FFT_WORKERS`): threads, each with its own work array and requests (pocketfft
+    releases the GIL; each call's numbers do not depend on the thread). Without scipy's
+    private ``pypocketfft``, :func:`sample_many`'s rows are copied in."""
     requests, outs = list(requests), list(outs)
     if not requests:
         return
@@ -400,16 +401,38 @@ def _split_factor(N: int, top: int) -> int:
     return 1
 
 
+#: Residues of the split transform given to one pocketfft call (:func:`_sample_into_split`,
+#: task ``hour``): 6, every residue of a request in one call (D <= 6). Each call of
+#: scipy's pocketfft allocates work buffers of 4 rows of the sub-transform (19 MB at
+#: 1 h), which glibc maps afresh and faults in on every call once they exceed its
+#: (dynamic) mmap threshold: about 4,700 page faults a call, 5-6 us each on the 2-core
+#: VM. A call a request instead of a call a residue: 4 calls an hour instead of 24, the
+#: 60-min inputs' page faults 115,000 -> 8,000 and the bench's 10-60 min inputs 0.26-0.29
+#: -> 0.14-0.15 us/step (docs/performance.md, "The hour's inputs (`hour`)"). The price:
+#: the work array of every residue (16 bytes a point of the period) and the D residues'
+#: phase factors, partly paid back by building a request's lines at its call: traced
+#: 93 -> 103 bytes a point, resident 96 -> 100, within ``road_spec.record_cost``'s 117.
+SPLIT_RESIDUES = 6
+
+
 def _sample_into_split(requests, outs, D: int) -> None:
     """:func:`_sample_into` of a long period as D interleaved transforms: with M = N / D
     and every line k below M / 2, the samples i = D j + r are
 
         h_{Dj+r} = (1/N) sum_k X_k w_N^{k (Dj + r)} = (1/D) irfft_M(X_k w_N^{k r})_j,
 
-    one inverse real FFT of M points per residue r (written into ``out[:, r::D]``). The
-    same finite Fourier series as the one transform of N points, to round-off (5e-16 of
-    the largest value), at about 0.7 of its time on the 2-core VM (the sub-transforms are
-    cache-sized) and a D-th of its work array (docs/performance.md, "Long random rides")."""
+    one inverse real FFT of M points per residue r. The same finite Fourier series as the
+    one transform of N points, to round-off (5e-16 of the largest value), at about 0.7 of
+    its time on the 2-core VM (docs/performance.md, "Long random rides (`long`)").
+
+    :data:`SPLIT_RESIDUES` residues r0 ... r0 + R - 1 go through one pocketfft call: the
+    work array Y of shape (2, R, M / 2 + 1) (heights, slopes x residues) and the output
+    ``out[:, r0 + i + Dj]`` as a (2, R, M) strided view of the same memory
+    (:func:`_residue_view`). Fewer calls, fewer of pocketfft's per-call work buffers
+    faulted in (the 60-min ride's inputs: docs/performance.md, "The hour's inputs
+    (`hour`)"); neighbouring samples are written by one call. pocketfft's rows are the same
+    numbers in any SIMD lane or alone (checked by :func:`_pocketfft_c2r`), so the samples
+    are those of one call a residue bit for bit (tested)."""
     p0 = requests[0][0]
     N = p0.n_points
     M = N // D
@@ -418,27 +441,51 @@ def _sample_into_split(requests, outs, D: int) -> None:
     top = max(tops)
     n = np.arange(top) / p0.period_m
     tw = 2j * np.pi * n
-    bases = []
-    for (p, shift_m, track), t in zip(requests, tops, strict=True):
-        # the lines above the band are zero (any shift): only the band's are transformed
-        c = _spectra_to(p, t)[track]
-        if shift_m != 0.0:
-            c = c * np.exp(2j * np.pi * n[:t] * shift_m)
-        h = c * (N / 2.0)
-        bases.append((h, h * tw[:t]))
-    Y = np.empty((2, mb), dtype=complex)
-    Y[:, top:] = 0.0
+    R = max(1, min(SPLIT_RESIDUES, D))
+    Y = np.empty((2, R, mb), dtype=complex)
+    Y[:, :, top:] = 0.0
     c2r = _pocketfft_c2r()
     k = np.arange(top, dtype=np.int64)
-    for r in range(D):
-        phase = _cis(((k * r) % N) * (2.0 * np.pi / N))  # w_N^{k r}, reduced modulo N
-        phase *= 1.0 / D
-        for (h, dh), t, out in zip(bases, tops, outs, strict=True):
-            np.multiply(h, phase[:t], out=Y[0, :t])
-            np.multiply(dh, phase[:t], out=Y[1, :t])
+    for r0 in range(0, D, R):
+        rs = range(r0, min(r0 + R, D))
+        W = Y[:, : len(rs)]
+        phases = []
+        for r in rs:
+            phase = _cis(((k * r) % N) * (2.0 * np.pi / N))  # w_N^{k r}, reduced modulo N
+            phase *= 1.0 / D
+            phases.append(phase)
+        for (p, shift_m, track), t, out in zip(requests, tops, outs, strict=True):
+            # a request's heights' and slopes' lines, built where they are used (one block
+            # of residues: once, and not held for the other requests' transforms)
+            h, dh = _split_lines(p, shift_m, track, t, n, tw, N)
+            for i, phase in enumerate(phases):
+                np.multiply(h, phase[:t], out=W[0, i, :t])
+                np.multiply(dh, phase[:t], out=W[1, i, :t])
+            del h, dh
             if t < top:
-                Y[:, t:top] = 0.0
-            c2r(Y, (1,), M, False, 2, out[:, r::D], 1)
+                W[:, :, t:top] = 0.0
+            c2r(W, (2,), M, False, 2, _residue_view(out, D, r0, len(rs)), 1)
+
+
+def _split_lines(p, shift_m, track, t, n, tw, N):
+    """The lines below ``t`` of a request's heights and slopes, times N / 2 (irfft's
+    scale): the lines above the band are zero (any shift), so only the band's are built."""
+    c = _spectra_to(p, t)[track]
+    if shift_m != 0.0:
+        c = c * np.exp(2j * np.pi * n[:t] * shift_m)
+    h = c * (N / 2.0)
+    return h, h * tw[:t]
+
+
+def _residue_view(out: np.ndarray, D: int, r0: int, R: int) -> np.ndarray:
+    """The samples r0 + i + D j (i < R, j < N / D) of a (2, N) float64 view ``out`` (any
+    strides) as a (2, R, N / D) view of its memory (never a copy): ``[h, i, j]`` is
+    ``out[h, r0 + i + D j]``."""
+    s0, s1 = out.strides
+    view = np.lib.stride_tricks.as_strided(
+        out[:, r0:], shape=(2, R, out.shape[1] // D), strides=(s0, s1, D * s1)
+    )
+    return view
 
 
 def _sample_into(requests, outs) -> None:
@@ -548,7 +595,11 @@ SAMPLE_MANY_BYTES = 1 << 25
 #: requests shared between two threads), at most the CPUs this process may use. Each row
 #: is the same pocketfft computation on any thread, so the realisation does not depend on
 #: it (tested). 1 by default: a second thread cut no wall time on the shared 2-core VM
-#: and cost CPU (docs/performance.md, "Random road inputs (`rnd`)").
+#: and cost CPU (docs/performance.md, "Random road inputs (`rnd`)"); for the hour's
+#: split transforms (task ``hour``) it cut the inputs' wall time by 10-30 % with the other
+#: core half busy, at 10-30 % more CPU, nothing measurable with both cores busy, and it
+#: holds a second work array and phase factors (24 bytes a point more than
+#: ``road_spec.record_cost`` estimates): not the default.
 FFT_WORKERS = 1
 
 
