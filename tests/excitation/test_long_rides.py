@@ -267,3 +267,63 @@ def test_residue_view_is_a_view_of_the_output():
         for i in range(3):
             assert np.array_equal(out[h, 2 + i :: 6], v[h, i])
     assert np.count_nonzero(out) == 2 * 3 * 4 and not buf[:, 0].any()
+
+
+def test_residue_view_and_sample_many_into_refuse_what_would_be_written_past_an_array():
+    """pocketfft does not check the shape of its output and as_strided checks nothing: a
+    short output or residues beyond D would be written past the array (the review of
+    ``hour``), so both are refused before any transform."""
+    out = np.zeros((2, 24))
+    with pytest.raises(ValueError, match="residues 4..7 of 6"):
+        roads._residue_view(out, 6, 4, 4)
+    with pytest.raises(ValueError, match=r"shape \(1, 24\)"):
+        roads._residue_view(np.zeros((1, 24)), 6, 0, 6)
+    with pytest.raises(ValueError, match=r"shape \(2, 25\)"):
+        roads._residue_view(np.zeros((2, 25)), 6, 0, 6)
+    prof = roads.generate_profile(1e-4, 6.0, 2e-3, seed=7, band_cycles_per_m=(0.5, 40.0))
+    N = prof.n_points
+    with pytest.raises(ValueError, match=rf"output 0 .*\(2, {N - 1}\), not float64 \(2, {N}\)"):
+        roads.sample_many_into([(prof, 0.0, 0)], [np.zeros((2, N - 1))])
+    with pytest.raises(ValueError, match="1 requests, 2 outputs"):
+        roads.sample_many_into([(prof, 0.0, 0)], [np.zeros((2, N))] * 2)
+
+
+def test_split_requests_of_narrower_bands_zero_their_lines_above(monkeypatch):
+    """Requests whose bands end below the others' (the work array's lines t .. top of a
+    narrower request must be zeroed: the review found that line untested, every test
+    request sharing one band) still give their own profile's samples."""
+    wide = roads.generate_profile(1e-4, 60.0, 2e-3, seed=7, band_cycles_per_m=(0.5, 40.0))
+    narrow = roads.generate_profile(1e-4, 60.0, 2e-3, seed=8, band_cycles_per_m=(0.5, 20.0))
+    assert wide.n_points == narrow.n_points
+    N = wide.n_points
+    reqs = [(wide, 0.0, 0), (narrow, 0.0, 1)]
+    cols = np.full((N, 2, 2), np.nan)
+    roads._sample_into_split(reqs, [cols[:, :, i].T for i in range(2)], 6)
+    for i, (p, s, track) in enumerate(reqs):
+        h, dh = p.sample(s, track)
+        assert np.max(np.abs(cols[:, 0, i] - h)) < 1e-14 * np.max(np.abs(h))
+        assert np.max(np.abs(cols[:, 1, i] - dh)) < 1e-14 * np.max(np.abs(dh))
+
+
+def test_the_estimate_counts_the_models_unevenness_and_the_fft_threads(monkeypatch):
+    """A model with its own unevenness rides a second random road (its floor) beside any
+    road: the estimate holds it (a herl2014 preset's server ride went over its budget,
+    the review of ``hour``); a second FFT thread's work array is counted too."""
+    from wheelvib.model.io import preset_path, read_model
+
+    uneven = read_model(preset_path("herl2014_iso5982"))
+    assert uneven.unevenness is not None
+    smooth = replace(uneven, unevenness=None)
+    spec = parse_road("iso8608:B")
+    T = 600.0
+    a = record_cost(smooth, spec, 1.0, T, 1e-3, summary_only=True).memory_bytes
+    b = record_cost(uneven, spec, 1.0, T, 1e-3, summary_only=True).memory_bytes
+    assert 1.8 * a < b < 2.2 * a
+    sine = parse_road("sine:f=2")
+    on_sine = [record_cost(mo, sine, 1.0, T, 1e-3, summary_only=True).memory_bytes
+               for mo in (smooth, uneven)]  # fmt: skip
+    assert on_sine[1] > on_sine[0] + 0.5 * a
+    monkeypatch.setattr(roads, "FFT_WORKERS", 2)
+    monkeypatch.setattr(roads, "available_cpus", lambda: 2)
+    two = record_cost(smooth, spec, 1.0, T, 1e-3, summary_only=True).memory_bytes
+    assert two == pytest.approx(a + 32.0 * (T / 1e-3), rel=0.01)

@@ -61,6 +61,7 @@ from wheelvib.excitation.roads import (
     SPLIT_MIN_POINTS,
     RandomProfile,
     class_value_m3,
+    fft_workers,
 )
 from wheelvib.excitation.sines import n_time_samples, sine_chunks, sine_inputs, time_vector
 from wheelvib.excitation.wheels import (
@@ -830,6 +831,45 @@ def time_route_record(
     return T, cost
 
 
+def _random_road_cost(model, n_t, m, speed_m_s, dt_s, summary_only, layout,
+                      whole_max_points) -> tuple[float, float]:  # fmt: skip
+    """(points, bytes a point) a random road of ``n_t`` samples holds (:func:`record_cost`)."""
+    lag = float((layout or wheel_layout(model)).lag_m.max(initial=0.0))
+    points = min(n_t + lag / (speed_m_s * dt_s) + 1, RANDOM_ROAD_MAX_POINTS)
+    lines = (DEFAULT_BAND_HZ[1] - DEFAULT_BAND_HZ[0]) * points * dt_s
+    bound = RANDOM_WHOLE_MAX_POINTS if whole_max_points is None else whole_max_points
+    if summary_only and points > bound:
+        block = min(RANDOM_BLOCK_MAX_POINTS, max(2**16, lines / 2))
+        return lines + block, 8 * 16.0
+    if summary_only:
+        # the whole period streamed (wheels._whole_period_columns): every input's height
+        # and slope columns of the period (2 m doubles a point: the chunks' memory) and
+        # the line spectra (the road, its footprints, a request's lines, the draws).
+        # One transform of the period (at most SPLIT_MIN_POINTS): its two-row work array
+        # (16 bytes a point) and pocketfft's own buffer and plan (36: resident, not
+        # traced), five spectra; default model traced 94 bytes a point, resident 128,
+        # this 129. Split into D transforms (longer periods, roads._sample_into_split):
+        # the requests' spectra held (ten spectra in all) and the sub-transforms' work
+        # (8); traced 93, resident 96 at 60 min, this 98 (docs/performance.md, "Long
+        # random rides (`long`)"). Since task ``hour`` every residue of a request in
+        # one call (a work array of 16 bytes a point, the D residues' phase factors;
+        # a request's lines no longer held for the others): traced 103 at 10-60 min
+        # (125 at 2.5 ms), resident 100 at 35-60 min, within this estimate (117 at
+        # 1 ms, 163 at 2.5 ms), which is unchanged (docs/performance.md, "The hour's
+        # inputs (`hour`)")
+        spectrum = 2 * 16.0 * lines / max(points, 1)
+        # every FFT thread beyond the first holds its own work array and phase factors
+        # (29-32 bytes a point measured by the review of ``hour``)
+        threads = 32.0 * (fft_workers() - 1)
+        if points > SPLIT_MIN_POINTS:
+            # (with a margin found by the review: at coarser steps the split has fewer
+            # sub-transforms (D = 2 at 2.5 ms: 8 x 6 / D bytes of work) and more wheel
+            # groups hold more spectra; traced up to 138 against 134 before)
+            return points, 2 * m * 8.0 + 24.0 + 12 * spectrum + threads
+        return points, 2 * m * 8.0 + 16.0 + 36.0 + 5 * spectrum + threads
+    return points, 4 * 2 * 8.0 + 2 * 16.0 * lines / max(points, 1)
+
+
 def record_cost(
     model: Model,
     spec: RoadSpec,
@@ -865,42 +905,20 @@ def record_cost(
         dx = min([5e-4] + [r / 50.0 for r in radii])
         extra_points = held * max(1, math.ceil(speed_m_s * dt_s / dx - 1e-9))
     elif spec.kind == "iso8608":
-        lag = float((layout or wheel_layout(model)).lag_m.max(initial=0.0))
-        points = min(n_t + lag / (speed_m_s * dt_s) + 1, RANDOM_ROAD_MAX_POINTS)
-        lines = (DEFAULT_BAND_HZ[1] - DEFAULT_BAND_HZ[0]) * points * dt_s
-        bound = RANDOM_WHOLE_MAX_POINTS if whole_max_points is None else whole_max_points
-        if summary_only and points > bound:
-            block = min(RANDOM_BLOCK_MAX_POINTS, max(2**16, lines / 2))
-            extra_points, per_point = lines + block, 8 * 16.0
-        elif summary_only:
-            # the whole period streamed (wheels._whole_period_columns): every input's height
-            # and slope columns of the period (2 m doubles a point: the chunks' memory) and
-            # the line spectra (the road, its footprints, a request's lines, the draws).
-            # One transform of the period (at most SPLIT_MIN_POINTS): its two-row work array
-            # (16 bytes a point) and pocketfft's own buffer and plan (36: resident, not
-            # traced), five spectra; default model traced 94 bytes a point, resident 128,
-            # this 129. Split into D transforms (longer periods, roads._sample_into_split):
-            # the requests' spectra held (ten spectra in all) and the sub-transforms' work
-            # (8); traced 93, resident 96 at 60 min, this 98 (docs/performance.md, "Long
-            # random rides (`long`)"). Since task ``hour`` every residue of a request in
-            # one call (a work array of 16 bytes a point, the D residues' phase factors;
-            # a request's lines no longer held for the others): traced 103 at 10-60 min
-            # (125 at 2.5 ms), resident 100 at 35-60 min, within this estimate (117 at
-            # 1 ms, 163 at 2.5 ms), which is unchanged (docs/performance.md, "The hour's
-            # inputs (`hour`)")
-            spectrum = 2 * 16.0 * lines / max(points, 1)
-            extra_points = points
-            if points > SPLIT_MIN_POINTS:
-                # (with a margin found by the review: at coarser steps the split has fewer
-                # sub-transforms (D = 2 at 2.5 ms: 8 x 6 / D bytes of work) and more wheel
-                # groups hold more spectra; traced up to 138 against 134 before)
-                per_point = 2 * m * 8.0 + 24.0 + 12 * spectrum
-            else:
-                per_point = 2 * m * 8.0 + 16.0 + 36.0 + 5 * spectrum
-        else:
-            extra_points, per_point = points, 4 * 2 * 8.0 + 2 * 16.0 * lines / max(points, 1)
+        extra_points, per_point = _random_road_cost(
+            model, n_t, m, speed_m_s, dt_s, summary_only, layout, whole_max_points
+        )
     elif spec.kind in ("multisine", "sweep"):
         extra_points, per_point = n_t, (1 + 2 * m) * 8.0  # built in memory and split
+    if model.unevenness is not None:
+        # the model's own unevenness is a second random road over the ride (its floor,
+        # iter_road_inputs), held as the road itself is: its bytes added (found by the
+        # review of task ``hour``: a herl2014 preset's server ride went over its budget)
+        floor_points, floor_per_point = _random_road_cost(
+            model, n_t, m, speed_m_s, dt_s, summary_only, layout, whole_max_points
+        )
+        extra_bytes = extra_points * per_point + floor_points * floor_per_point
+        extra_points, per_point = 1.0, extra_bytes
     cost = time_route_cost(
         n_t,
         n,

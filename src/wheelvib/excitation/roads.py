@@ -356,6 +356,14 @@ def sample_many_into(requests, outs, workers: int | None = None) -> None:
     if not requests:
         return
     N = requests[0][0].n_points
+    # pocketfft does not check the shape of its output: a short one is written past its
+    # end (the review of ``hour``), so every output is checked first
+    if len(outs) != len(requests):
+        raise ValueError(f"{len(requests)} requests, {len(outs)} outputs")
+    for i, ((p, _, _), out) in enumerate(zip(requests, outs, strict=True)):
+        if out.shape != (2, p.n_points) or out.dtype != np.float64:
+            raise ValueError(f"output {i} of sample_many_into: {out.dtype} {out.shape}, "
+                             f"not float64 (2, {p.n_points})")  # fmt: skip
     if _pocketfft_c2r() is None or any(p.n_points != N for p, _, _ in requests):
         for (h, dh), out in zip(sample_many(requests), outs, strict=True):
             out[0], out[1] = h, dh
@@ -422,7 +430,7 @@ def _sample_into_split(requests, outs, D: int) -> None:
         h_{Dj+r} = (1/N) sum_k X_k w_N^{k (Dj + r)} = (1/D) irfft_M(X_k w_N^{k r})_j,
 
     one inverse real FFT of M points per residue r. The same finite Fourier series as the
-    one transform of N points, to round-off (5e-16 of the largest value), at about 0.7 of
+    one transform of N points, to round-off (5e-16 to 7.5e-16 of the largest value), at about 0.7 of
     its time on the 2-core VM (docs/performance.md, "Long random rides (`long`)").
 
     :data:`SPLIT_RESIDUES` residues r0 ... r0 + R - 1 go through one pocketfft call: the
@@ -431,8 +439,9 @@ def _sample_into_split(requests, outs, D: int) -> None:
     (:func:`_residue_view`). Fewer calls, fewer of pocketfft's per-call work buffers
     faulted in (the 60-min ride's inputs: docs/performance.md, "The hour's inputs
     (`hour`)"); neighbouring samples are written by one call. pocketfft's rows are the same
-    numbers in any SIMD lane or alone (checked by :func:`_pocketfft_c2r`), so the samples
-    are those of one call a residue bit for bit (tested)."""
+    numbers in any SIMD lane or alone (:func:`_pocketfft_c2r` checks 2-D calls of 2 and 8
+    rows; this 3-D form of up to 12 rows into a strided view is checked by the tests), so
+    the samples are those of one call a residue bit for bit."""
     p0 = requests[0][0]
     N = p0.n_points
     M = N // D
@@ -480,7 +489,10 @@ def _split_lines(p, shift_m, track, t, n, tw, N):
 def _residue_view(out: np.ndarray, D: int, r0: int, R: int) -> np.ndarray:
     """The samples r0 + i + D j (i < R, j < N / D) of a (2, N) float64 view ``out`` (any
     strides) as a (2, R, N / D) view of its memory (never a copy): ``[h, i, j]`` is
-    ``out[h, r0 + i + D j]``."""
+    ``out[h, r0 + i + D j]``. as_strided checks nothing, so the bounds are checked here
+    (the review of ``hour``: a wrong view is written past its array by pocketfft)."""
+    if out.ndim != 2 or out.shape[0] != 2 or out.shape[1] % D or not 0 <= r0 <= r0 + R <= D:
+        raise ValueError(f"residues {r0}..{r0 + R - 1} of {D} of an array of shape {out.shape}")
     s0, s1 = out.strides
     view = np.lib.stride_tricks.as_strided(
         out[:, r0:], shape=(2, R, out.shape[1] // D), strides=(s0, s1, D * s1)
@@ -598,9 +610,15 @@ SAMPLE_MANY_BYTES = 1 << 25
 #: and cost CPU (docs/performance.md, "Random road inputs (`rnd`)"); for the hour's
 #: split transforms (task ``hour``) it cut the inputs' wall time by 10-30 % with the other
 #: core half busy, at 10-30 % more CPU, nothing measurable with both cores busy, and it
-#: holds a second work array and phase factors (24 bytes a point more than
-#: ``road_spec.record_cost`` estimates): not the default.
+#: holds a second work array and phase factors (29-32 bytes a point more than one thread,
+#: the review of ``hour``; ``road_spec.record_cost`` adds 32 a point for every thread
+#: beyond the first): not the default.
 FFT_WORKERS = 1
+
+
+def fft_workers(workers: int | None = None) -> int:
+    """The threads a random road's period is transformed on (:func:`_workers`)."""
+    return _workers(workers)
 
 
 def _workers(workers: int | None) -> int:
