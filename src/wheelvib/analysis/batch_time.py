@@ -107,7 +107,7 @@ from wheelvib.analysis.step import (
     step_coefficients,
 )
 from wheelvib.analysis.timestep import check_time_step
-from wheelvib.analysis.weigh_pass import moments4, section4, stat4
+from wheelvib.analysis.weigh_pass import moments4, section4, stat4_into
 from wheelvib.errors import InputDataError, ParameterError, TimeStepError
 from wheelvib.excitation.base import WheelInputs
 from wheelvib.jit import njit_contract, njit_inline, njit_parallel, prange, warn_fallback
@@ -150,21 +150,6 @@ def _batch_chunk(
 
 
 _batch_compiled = njit_parallel(_batch_chunk)
-
-
-@njit_inline
-def _stat4(x_peak, x_blk2, a_peak, a_blk2, t, xf, out):  # pragma: no cover - compiled
-    """Unweighted peak and block sum of squares of displacement and acceleration at lanes
-    t .. t + 3 (:func:`wheelvib.analysis.weigh_pass.stat4`, the fused kernel's arithmetic)."""
-    tu = np.uint64(t)
-    xp, x2, ap, a2 = stat4(
-        load4(xf, tu), load4(out, tu), load4(x_peak, tu), load4(x_blk2, tu),
-        load4(a_peak, tu), load4(a_blk2, tu),
-    )  # fmt: skip
-    store4(x_peak, tu, xp)
-    store4(x_blk2, tu, x2)
-    store4(a_peak, tu, ap)
-    store4(a_blk2, tu, a2)
 
 
 @njit_inline
@@ -293,12 +278,12 @@ def _lanes_core(
             # microcoded on this AMD Zen 3: 20 % of the kernel with 13 bodies weighted)
             if sb.shape[0] == n:  # every body: one flat loop (the lanes of a body are few)
                 for t4 in range(nl // 4):
-                    _stat4(x_peak, x_blk2, a_peak, a_blk2, 4 * t4, xf, out)
+                    stat4_into(xf, out, x_peak, x_blk2, a_peak, a_blk2, 4 * t4)
             else:  # the bodies with unweighted statistics (unweighted_bodies)
                 for h in range(sb.shape[0]):
                     o = sb[h] * width
                     for q4 in range(width // 4):
-                        _stat4(x_peak, x_blk2, a_peak, a_blk2, o + 4 * q4, xf, out)
+                        stat4_into(xf, out, x_peak, x_blk2, a_peak, a_blk2, o + 4 * q4)
             ist[I_STAT] += 1
         if nsec > 0:
             for w in range(nw):

@@ -120,7 +120,7 @@ from wheelvib.analysis.weigh_pass import (
     moments4,
     new_weigh_state,
     section4,
-    stat4,
+    stat4_into,
     weigh_rows,
 )
 from wheelvib.comfort.weighting import min_record_rate_hz, min_sample_rate_hz, weighting_sos
@@ -236,26 +236,12 @@ def _weigh4(out, sos, z1, z2, ring, pos, wb2, wb4, wpk, wwin, i):  # pragma: no 
 
 
 @njit_inline
-def _stat4(x, out, xpk, xb2, apk, ab2, i):  # pragma: no cover - compiled
-    """:func:`~wheelvib.analysis.weigh_pass.stat4` of lanes i .. i + 3."""
-    iu = np.uint64(i)
-    xp, x2, ap, a2 = stat4(
-        load4(x, iu), load4(out, iu), load4(xpk, iu), load4(xb2, iu), load4(apk, iu),
-        load4(ab2, iu),
-    )  # fmt: skip
-    store4(xpk, iu, xp)
-    store4(xb2, iu, x2)
-    store4(apk, iu, ap)
-    store4(ab2, iu, a2)
-
-
-@njit_inline
 def _stat16(x, out, xpk, xb2, apk, ab2, i):  # pragma: no cover - compiled
-    """:func:`_stat4` of lanes i .. i + 15."""
-    _stat4(x, out, xpk, xb2, apk, ab2, i)
-    _stat4(x, out, xpk, xb2, apk, ab2, i + 4)
-    _stat4(x, out, xpk, xb2, apk, ab2, i + 8)
-    _stat4(x, out, xpk, xb2, apk, ab2, i + 12)
+    """:func:`~wheelvib.analysis.weigh_pass.stat4_into` of lanes i .. i + 15."""
+    stat4_into(x, out, xpk, xb2, apk, ab2, i)
+    stat4_into(x, out, xpk, xb2, apk, ab2, i + 4)
+    stat4_into(x, out, xpk, xb2, apk, ab2, i + 8)
+    stat4_into(x, out, xpk, xb2, apk, ab2, i + 12)
 
 
 @njit_inline
@@ -375,7 +361,7 @@ def _fused_core(
             for i16 in range(nb16):
                 _stat16(x, out, x_peak, x_blk2, a_peak, a_blk2, 16 * i16)
             for i4 in range(4 * nb16, nq):
-                _stat4(x, out, x_peak, x_blk2, a_peak, a_blk2, 4 * i4)
+                stat4_into(x, out, x_peak, x_blk2, a_peak, a_blk2, 4 * i4)
             ist[I_STAT] += 1
         if nsec > 0:
             # ---- frequency weighting, direct form II transposed as scipy.signal.sosfilt,

@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from wheelvib.analysis.simd import abs4, add4, fma4, maximum4, mul4, sub4
+from wheelvib.analysis.simd import abs4, add4, fma4, load4, maximum4, mul4, store4, sub4
 from wheelvib.jit import njit_contract, njit_inline
 
 __all__ = [
@@ -52,6 +52,7 @@ __all__ = [
     "new_weigh_state",
     "section4",
     "stat4",
+    "stat4_into",
     "weigh_rows",
 ]
 
@@ -149,6 +150,21 @@ def stat4(x, y, xp, x2, ap, a2):  # pragma: no cover - compiled
     """Peak |x|, sum of x^2, peak |a|, sum of a^2 after the sample (x, a) = (x, y), four
     lanes: (max(xp, |x|), fma(x, x, x2), max(ap, |y|), fma(y, y, a2))."""
     return maximum4(xp, abs4(x)), fma4(x, x, x2), maximum4(ap, abs4(y)), fma4(y, y, a2)
+
+
+@njit_inline
+def stat4_into(x, out, xpk, xb2, apk, ab2, i):  # pragma: no cover - compiled
+    """:func:`stat4` of lanes i .. i + 3 of the 1-D arrays ``x``, ``out`` into ``xpk``,
+    ``xb2``, ``apk``, ``ab2`` (the fused kernel's and the batch lanes' per-sample pass)."""
+    iu = np.uint64(i)
+    xp, x2, ap, a2 = stat4(
+        load4(x, iu), load4(out, iu), load4(xpk, iu), load4(xb2, iu), load4(apk, iu),
+        load4(ab2, iu),
+    )  # fmt: skip
+    store4(xpk, iu, xp)
+    store4(xb2, iu, x2)
+    store4(apk, iu, ap)
+    store4(ab2, iu, a2)
 
 
 def deferral_is_exact() -> bool:
