@@ -2,7 +2,7 @@
 10-60 min, timed as ``benchmarks/ride_paths.py``'s long rows and one ride at a time.
 
 ``PYTHONPATH=src python benchmarks/hour_inputs.py [--minutes 10 20 35 60] [--reps 3]
-[--residues R] [--fft-workers W] [--no-slopes] [--no-rides] [--json FILE]``
+[--residues R] [--fft-workers W] [--bump-mib MIB] [--no-slopes] [--no-rides] [--json FILE]``
 
 * the slopes: ``ride_paths.py``'s rows "long ride: inputs only / summary, random road,
   10-60 min" (the slope between a 10-min and a 60-min ride, median of ``--reps``), with the
@@ -110,7 +110,7 @@ def main() -> int:
                 row = {"what": name, "minutes": m, "us_per_step": wall / steps * 1e6,
                        "cpu_us_per_step": cpu / steps * 1e6, "faults": _faults() - f0}  # fmt: skip
                 out["rides"].append(row)
-                print(f"  ride {m:4.0f} min, {name:8s} {row['us_per_step']:6.3f} us/step (cpu "
+                print(f"  ride {m:4.4g} min, {name:8s} {row['us_per_step']:6.3f} us/step (cpu "
                       f"{row['cpu_us_per_step']:.3f}), {row['faults']} page faults",
                       flush=True)  # fmt: skip
     out["load_end"] = os.getloadavg()[0]

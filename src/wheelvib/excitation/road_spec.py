@@ -848,14 +848,12 @@ def _random_road_cost(model, n_t, m, speed_m_s, dt_s, summary_only, layout,
         # One transform of the period (at most SPLIT_MIN_POINTS): its two-row work array
         # (16 bytes a point) and pocketfft's own buffer and plan (36: resident, not
         # traced), five spectra; default model traced 94 bytes a point, resident 128,
-        # this 129. Split into D transforms (longer periods, roads._sample_into_split):
-        # the requests' spectra held (ten spectra in all) and the sub-transforms' work
-        # (8); traced 93, resident 96 at 60 min, this 98 (docs/performance.md, "Long
-        # random rides (`long`)"). Since task ``hour`` every residue of a request in
-        # one call (a work array of 16 bytes a point, the D residues' phase factors;
-        # a request's lines no longer held for the others): traced 103 at 10-60 min
-        # (125 at 2.5 ms), resident 100 at 35-60 min, within this estimate (117 at
-        # 1 ms, 163 at 2.5 ms), which is unchanged (docs/performance.md, "The hour's
+        # this 129. Split into D transforms (longer periods, roads._sample_into_split,
+        # every residue of a request in one call since task ``hour``): the (2, D, M/2+1)
+        # work array (about 16 bytes a point), the D residues' phase factors (about 8 at
+        # D = 6) and one request's lines: traced 103 at 10-60 min (125 at 2.5 ms),
+        # resident 100 at 35-60 min, within the 24 + 12 spectra below (117 at 1 ms, 163
+        # at 2.5 ms; docs/performance.md, "Long random rides (`long`)", "The hour's
         # inputs (`hour`)")
         spectrum = 2 * 16.0 * lines / max(points, 1)
         # every FFT thread beyond the first holds its own work array and phase factors
