@@ -107,7 +107,7 @@ from wheelvib.analysis.step import (
     step_coefficients,
 )
 from wheelvib.analysis.timestep import check_time_step
-from wheelvib.analysis.weigh_pass import moments4, section4, stat4_into
+from wheelvib.analysis.weigh_pass import moments4_into, section4, stat4_into
 from wheelvib.errors import InputDataError, ParameterError, TimeStepError
 from wheelvib.excitation.base import WheelInputs
 from wheelvib.jit import njit_contract, njit_inline, njit_parallel, prange, warn_fallback
@@ -171,15 +171,7 @@ def _weigh_lanes(wv, sos, z1, z2, ringf, pos, w_blk2, w_blk4, w_peak, w_win):  #
     pu = np.uint64(pos)
     for t4 in range(wv.shape[0] // 4):
         tu = np.uint64(4 * t4)
-        b2, b4, pk, win, sq = moments4(
-            load4(wv, tu), load4(w_blk2, tu), load4(w_blk4, tu), load4(w_peak, tu),
-            load4(w_win, tu), load4(ringf, (pu, tu)),
-        )  # fmt: skip
-        store4(w_blk2, tu, b2)
-        store4(w_blk4, tu, b4)
-        store4(w_peak, tu, pk)
-        store4(w_win, tu, win)
-        store4(ringf, (pu, tu), sq)
+        moments4_into(load4(wv, tu), tu, pu, ringf, w_blk2, w_blk4, w_peak, w_win)
 
 
 def _lanes_core(

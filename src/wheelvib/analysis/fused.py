@@ -117,7 +117,7 @@ from wheelvib.analysis.weigh_pass import (
     V_WIN,
     deferral_is_exact,
     flush_tiny,
-    moments4,
+    moments4_into,
     new_weigh_state,
     section4,
     stat4_into,
@@ -178,19 +178,6 @@ PIPE_SAMPLES = 4096
 # weighting (`vw`)"). The coefficients' indices are unsigned (numba wraps a negative signed
 # index around, a select per load); load4 and store4 never wrap (non-negative indices only).
 @njit_inline
-def _moments4at(y, iu, pu, ring, wb2, wb4, wpk, wwin):  # pragma: no cover - compiled
-    """:func:`~wheelvib.analysis.weigh_pass.moments4` of lanes iu .. iu + 3 at ring row pu."""
-    b2, b4, pk, win, sq = moments4(
-        y, load4(wb2, iu), load4(wb4, iu), load4(wpk, iu), load4(wwin, iu), load4(ring, (pu, iu))
-    )
-    store4(wb2, iu, b2)
-    store4(wb4, iu, b4)
-    store4(wpk, iu, pk)
-    store4(wwin, iu, win)
-    store4(ring, (pu, iu), sq)
-
-
-@njit_inline
 def _weigh16(out, sos, z1, z2, ring, pos, wb2, wb4, wpk, wwin, i):  # pragma: no cover
     """Lanes i .. i + 15 of one sample: the weighting sections (``sos`` (n_sec, 6), states
     ``z1``, ``z2`` (n_sec, npad)) on out[i:i+16], then a_w^2, a_w^4, peak |a_w| and the
@@ -215,10 +202,10 @@ def _weigh16(out, sos, z1, z2, ring, pos, wb2, wb4, wpk, wwin, i):  # pragma: no
         store4(z2, (su, u8), q2)
         store4(z2, (su, u12), q3)
     pu = np.uint64(pos)
-    _moments4at(y0, u0, pu, ring, wb2, wb4, wpk, wwin)
-    _moments4at(y1, u4, pu, ring, wb2, wb4, wpk, wwin)
-    _moments4at(y2, u8, pu, ring, wb2, wb4, wpk, wwin)
-    _moments4at(y3, u12, pu, ring, wb2, wb4, wpk, wwin)
+    moments4_into(y0, u0, pu, ring, wb2, wb4, wpk, wwin)
+    moments4_into(y1, u4, pu, ring, wb2, wb4, wpk, wwin)
+    moments4_into(y2, u8, pu, ring, wb2, wb4, wpk, wwin)
+    moments4_into(y3, u12, pu, ring, wb2, wb4, wpk, wwin)
 
 
 @njit_inline
@@ -232,7 +219,7 @@ def _weigh4(out, sos, z1, z2, ring, pos, wb2, wb4, wpk, wwin, i):  # pragma: no 
         y, p, q = section4(y, load4(z1, (su, iu)), load4(z2, (su, iu)), b0, b1, b2, a1, a2)
         store4(z1, (su, iu), p)
         store4(z2, (su, iu), q)
-    _moments4at(y, iu, np.uint64(pos), ring, wb2, wb4, wpk, wwin)
+    moments4_into(y, iu, np.uint64(pos), ring, wb2, wb4, wpk, wwin)
 
 
 @njit_inline

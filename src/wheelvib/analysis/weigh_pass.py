@@ -49,6 +49,7 @@ __all__ = [
     "TINY_EVERY",
     "flush_tiny",
     "moments4",
+    "moments4_into",
     "new_weigh_state",
     "section4",
     "stat4",
@@ -150,6 +151,21 @@ def stat4(x, y, xp, x2, ap, a2):  # pragma: no cover - compiled
     """Peak |x|, sum of x^2, peak |a|, sum of a^2 after the sample (x, a) = (x, y), four
     lanes: (max(xp, |x|), fma(x, x, x2), max(ap, |y|), fma(y, y, a2))."""
     return maximum4(xp, abs4(x)), fma4(x, x, x2), maximum4(ap, abs4(y)), fma4(y, y, a2)
+
+
+@njit_inline
+def moments4_into(y, iu, pu, ring, wb2, wb4, wpk, wwin):  # pragma: no cover - compiled
+    """:func:`moments4` of the weighted values ``y`` of lanes iu .. iu + 3 into the 1-D
+    sums ``wb2``, ``wb4``, ``wpk``, ``wwin`` and ring row ``pu`` (the fused kernel's and
+    the batch lanes' per-sample pass)."""
+    b2, b4, pk, win, sq = moments4(
+        y, load4(wb2, iu), load4(wb4, iu), load4(wpk, iu), load4(wwin, iu), load4(ring, (pu, iu))
+    )
+    store4(wb2, iu, b2)
+    store4(wb4, iu, b4)
+    store4(wpk, iu, pk)
+    store4(wwin, iu, win)
+    store4(ring, (pu, iu), sq)
 
 
 @njit_inline
