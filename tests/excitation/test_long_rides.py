@@ -106,13 +106,13 @@ def test_the_blocks_above_the_bound_agree_with_the_whole_period(model, monkeypat
 
 
 def test_fft_threads_are_bounded_by_the_cpus_this_process_may_use():
-    """``roads._workers`` takes the one CPU count (``processes.available_cpus``: the
+    """``roads.fft_workers`` takes the one CPU count (``processes.available_cpus``: the
     affinity mask on Linux) and never asks for fewer than one thread."""
     cpus = available_cpus()
     assert cpus == len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else cpus
-    assert roads._workers(10_000) == cpus
-    assert roads._workers(0) == roads._workers(-3) == 1
-    assert roads._workers(None) == min(roads.FFT_WORKERS, cpus)
+    assert roads.fft_workers(10_000) == cpus
+    assert roads.fft_workers(0) == roads.fft_workers(-3) == 1
+    assert roads.fft_workers(None) == min(roads.FFT_WORKERS, cpus)
 
 
 def test_split_factor_keeps_every_line_below_the_sub_nyquist():

@@ -337,7 +337,7 @@ def sample_many(requests, workers: int | None = None) -> list[tuple[np.ndarray, 
             c = c * np.exp(2j * np.pi * p.n_cycles_per_m * shift_m)
         np.multiply(c, N / 2.0, out=X[2 * r, :width])
         np.multiply(X[2 * r, :width], tw, out=X[2 * r + 1, :width])
-    hd = _irfft_rows_over(X, N, _workers(workers))
+    hd = _irfft_rows_over(X, N, fft_workers(workers))
     return [(hd[2 * r], hd[2 * r + 1]) for r in range(len(requests))]
 
 
@@ -368,7 +368,7 @@ def sample_many_into(requests, outs, workers: int | None = None) -> None:
         for (h, dh), out in zip(sample_many(requests), outs, strict=True):
             out[0], out[1] = h, dh
         return
-    if _workers(workers) < 2 or len(requests) < 2:
+    if fft_workers(workers) < 2 or len(requests) < 2:
         _sample_into(requests, outs)
         return
     errors: list[BaseException] = []
@@ -617,12 +617,8 @@ FFT_WORKERS = 1
 
 
 def fft_workers(workers: int | None = None) -> int:
-    """The threads a random road's period is transformed on (:func:`_workers`)."""
-    return _workers(workers)
-
-
-def _workers(workers: int | None) -> int:
-    """``workers``, or :data:`FFT_WORKERS`, bounded by the CPUs available (at least 1;
+    """The threads a random road's period is transformed on: ``workers``, or
+    :data:`FFT_WORKERS`, bounded by the CPUs available (at least 1;
     :func:`wheelvib.processes.available_cpus`, the count ``analysis.streaming`` takes)."""
     want = FFT_WORKERS if workers is None else workers
     return max(1, min(int(want), available_cpus()))
